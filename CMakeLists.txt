@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.25)
+project(kdtrace LANGUAGES CXX)
+
+# The engine is C++17 throughout; only classic/ is C++11, as the
+# assignment demands.
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -march=native")
+
+include(cmake/Dependencies.cmake)
+
+# The Newell teapot's patch data, embedded so that the engine needs no file
+# to run.
+set(TEAPOT_DATA_SOURCE ${CMAKE_BINARY_DIR}/generated/newell_teapot_bpt.cpp)
+add_custom_command(
+  OUTPUT ${TEAPOT_DATA_SOURCE}
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${CMAKE_SOURCE_DIR}/data/newell-teapot.bpt
+          -DOUTPUT=${TEAPOT_DATA_SOURCE} -DSYMBOL=kNewellTeapotBpt
+          -P ${CMAKE_SOURCE_DIR}/cmake/EmbedText.cmake
+  DEPENDS ${CMAKE_SOURCE_DIR}/data/newell-teapot.bpt ${CMAKE_SOURCE_DIR}/cmake/EmbedText.cmake
+  COMMENT "Embedding data/newell-teapot.bpt")
+
+add_library(kdtrace_engine
+  src/scene/bezier_patch.cpp
+  src/scene/bpt_reader.cpp
+  src/scene/obj_writer.cpp
+  src/scene/teapot.cpp
+  src/scene/weld.cpp
+  src/render/image.cpp
+  ${TEAPOT_DATA_SOURCE})
+target_include_directories(kdtrace_engine PUBLIC src)
+target_include_directories(kdtrace_engine SYSTEM PRIVATE ${STB_INCLUDE_DIR})
+target_compile_options(kdtrace_engine PRIVATE -Wall -Wextra -pedantic)
+
+add_executable(kdtrace
+  src/cli/main.cpp
+  src/cli/commands.cpp
+  src/cli/output_file.cpp
+  src/cli/render_command.cpp
+  src/cli/statistics_table.cpp
+  src/cli/teapot_command.cpp)
+target_link_libraries(kdtrace PRIVATE kdtrace_engine CLI11::CLI11)
+target_compile_options(kdtrace PRIVATE -Wall -Wextra -pedantic)
+set_target_properties(kdtrace PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+add_subdirectory(classic)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,24 @@
+# The classic program built the way the assignment's command lines build it:
+#   g++ -Wall -pedantic -std=c++11 -march=native -mfpmath=sse -msse -O3
+#       -D OPTIMIZED_INTERSECTS [-D USE_KDTREE] raytracer.cc statistics.cc kdtree.cc
+# The tests run these binaries; tests/classic_build_test.sh also runs the
+# command lines verbatim.
+set(CLASSIC_SOURCES raytracer.cc statistics.cc kdtree.cc)
+set(CLASSIC_FLAGS -Wall -pedantic -march=native -mfpmath=sse -msse -O3)
+
+function(add_classic_variant name)
+  add_executable(${name} ${CLASSIC_SOURCES})
+  set_target_properties(${name} PROPERTIES CXX_STANDARD 11 CXX_EXTENSIONS OFF
+                                           RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/classic)
+  target_compile_options(${name} PRIVATE ${CLASSIC_FLAGS})
+  target_compile_definitions(${name} PRIVATE ${ARGN})
+endfunction()
+
+add_classic_variant(classic_bruteforce OPTIMIZED_INTERSECTS)
+add_classic_variant(classic_kdtree OPTIMIZED_INTERSECTS USE_KDTREE)
+add_classic_variant(classic_plain)
+
+# The tree and the statistics as a library, for the unit tests.
+add_library(classic_tree STATIC kdtree.cc statistics.cc)
+set_target_properties(classic_tree PROPERTIES CXX_STANDARD 11 CXX_EXTENSIONS OFF)
+target_compile_options(classic_tree PRIVATE ${CLASSIC_FLAGS})

@@ -1,0 +1,34 @@
+#pragma once
+// An 8-bit RGB image, rows from the top, and its PNG file.
+
+#include "geometry/vec3.h"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace kdtrace {
+
+class Image {
+public:
+  Image(int width, int height)
+      : width_(width), height_(height),
+        rgb_(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 3) {}
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  const std::vector<std::uint8_t>& rgb() const { return rgb_; }
+
+  // Stores a colour with channels in [0, 1] (clamped), rounded to 8 bits.
+  void set(int x, int y, const Vec3& colour);
+
+private:
+  int width_, height_;
+  std::vector<std::uint8_t> rgb_;
+};
+
+// Writes the image as PNG through a temporary file, so that a failure never
+// leaves a half-written file under the name; throws std::runtime_error.
+void writePng(const Image& image, const std::string& path);
+
+}  // namespace kdtrace
