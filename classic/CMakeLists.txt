@@ -18,6 +18,17 @@ add_classic_variant(classic_bruteforce OPTIMIZED_INTERSECTS)
 add_classic_variant(classic_kdtree OPTIMIZED_INTERSECTS USE_KDTREE)
 add_classic_variant(classic_plain)
 
+# -march=native lets g++ fuse multiplies and adds, differently where the
+# tests are inlined into the brute-force loop and where the tree calls
+# them: the last bit of a colour can then differ. Without fusion both
+# builds compute the same arithmetic, and the tests demand identical images.
+function(add_unfused_variant name)
+  add_classic_variant(${name} ${ARGN})
+  target_compile_options(${name} PRIVATE -ffp-contract=off)
+endfunction()
+add_unfused_variant(classic_bruteforce_unfused OPTIMIZED_INTERSECTS)
+add_unfused_variant(classic_kdtree_unfused OPTIMIZED_INTERSECTS USE_KDTREE)
+
 # The tree and the statistics as a library, for the unit tests.
 add_library(classic_tree STATIC kdtree.cc statistics.cc)
 set_target_properties(classic_tree PROPERTIES CXX_STANDARD 11 CXX_EXTENSIONS OFF)

@@ -1,7 +1,35 @@
 include(GoogleTest)
 
+# Support for tests that run the programs as a user does.
+add_library(test_support STATIC support/run_command.cpp)
+target_include_directories(test_support PUBLIC .)
+
 add_executable(engine_tests
-  teapot_test.cpp
-  bpt_reader_test.cpp)
-target_link_libraries(engine_tests PRIVATE kdtrace_engine GTest::gtest_main)
-gtest_discover_tests(engine_tests PROPERTIES ENVIRONMENT "KDTRACE_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+  bpt_reader_test.cpp
+  committed_teapot_test.cpp
+  teapot_test.cpp)
+target_link_libraries(engine_tests PRIVATE kdtrace_engine test_support GTest::gtest_main)
+target_compile_definitions(engine_tests PRIVATE
+  KDTRACE_SOURCE_DIR="${CMAKE_SOURCE_DIR}" KDTRACE_BINARY="$<TARGET_FILE:kdtrace>")
+add_dependencies(engine_tests kdtrace)
+gtest_discover_tests(engine_tests)
+
+# The classic program's tree, box and triangle tests (the tree built C++11).
+add_executable(classic_tests
+  classic/classic_box_test.cpp
+  classic/classic_triangle_test.cpp
+  classic/classic_kdtree_test.cpp)
+target_link_libraries(classic_tests PRIVATE classic_tree kdtrace_engine GTest::gtest_main)
+gtest_discover_tests(classic_tests)
+
+# The classic program's binaries run as a user runs them.
+add_executable(classic_program_tests classic/classic_program_test.cpp)
+target_link_libraries(classic_program_tests PRIVATE classic_tree kdtrace_engine test_support GTest::gtest_main)
+target_compile_definitions(classic_program_tests PRIVATE
+  KDTRACE_SOURCE_DIR="${CMAKE_SOURCE_DIR}" CLASSIC_BINARY_DIR="${CMAKE_BINARY_DIR}/classic")
+add_dependencies(classic_program_tests classic_bruteforce classic_kdtree classic_plain
+  classic_bruteforce_unfused classic_kdtree_unfused)
+gtest_discover_tests(classic_program_tests)
+
+add_test(NAME classic_assignment_command_lines
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/classic/classic_build_test.sh ${CMAKE_SOURCE_DIR}/classic)
