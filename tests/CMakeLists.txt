@@ -33,3 +33,7 @@ gtest_discover_tests(classic_program_tests)
 
 add_test(NAME classic_assignment_command_lines
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/classic/classic_build_test.sh ${CMAKE_SOURCE_DIR}/classic)
+
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME classic_measure_script
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/classic/measure_test.py)
