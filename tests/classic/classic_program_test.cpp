@@ -63,28 +63,25 @@ void requireCourseTeapot() {
 // hits depend on the last bit of floating-point rounding (the compiler's
 // use of fused multiply-add, for one); on this project's machines the
 // brute-force test counts agree exactly and the counts found within 3.
-TEST(ClassicFigures, CourseTeapotBruteForceOptimisedTest) {
+void expectCourseFigures(const std::string& variant, double tests, double found,
+                         double tests_tolerance, double found_tolerance) {
   requireCourseTeapot();
-  const ClassicRun& run = classicRun("bruteforce", kCourseTeapot);
+  const ClassicRun& run = classicRun(variant, kCourseTeapot);
   ASSERT_EQ(run.result.exit_code, 0) << run.result.err;
-  EXPECT_NEAR(double(run.tests), 519950720.0, 519950720.0 * 1e-4) << run.result.err;
-  EXPECT_NEAR(double(run.found), 35294.0, 5.0) << run.result.err;
+  EXPECT_NEAR(double(run.tests), tests, tests_tolerance) << run.result.err;
+  EXPECT_NEAR(double(run.found), found, found_tolerance) << run.result.err;
+}
+
+TEST(ClassicFigures, CourseTeapotBruteForceOptimisedTest) {
+  expectCourseFigures("bruteforce", 519950720, 35294, 519950720 * 1e-4, 5);
 }
 
 TEST(ClassicFigures, CourseTeapotBruteForcePlainTest) {
-  requireCourseTeapot();
-  const ClassicRun& run = classicRun("plain", kCourseTeapot);
-  ASSERT_EQ(run.result.exit_code, 0) << run.result.err;
-  EXPECT_NEAR(double(run.tests), 519950720.0, 519950720.0 * 1e-4) << run.result.err;
-  EXPECT_NEAR(double(run.found), 38215.0, 5.0) << run.result.err;
+  expectCourseFigures("plain", 519950720, 38215, 519950720 * 1e-4, 5);
 }
 
 TEST(ClassicFigures, CourseTeapotKDTreeWithinOnePercent) {
-  requireCourseTeapot();
-  const ClassicRun& run = classicRun("kdtree", kCourseTeapot);
-  ASSERT_EQ(run.result.exit_code, 0) << run.result.err;
-  EXPECT_NEAR(double(run.tests), 139090305.0, 139090305.0 * 0.01) << run.result.err;
-  EXPECT_NEAR(double(run.found), 36806.0, 36806.0 * 0.01) << run.result.err;
+  expectCourseFigures("kdtree", 139090305, 36806, 139090305 * 0.01, 36806 * 0.01);
 }
 
 // The same figures on the project's teapot, as measured when the project's
