@@ -9,7 +9,9 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
-set(CMAKE_CXX_FLAGS_RELEASE "-O3 -march=native")
+# Without fused multiply-adds every path computes a ray's arithmetic the
+# same way, so that accelerators agree with brute force to the bit.
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -march=native -ffp-contract=off")
 
 include(cmake/Dependencies.cmake)
 
@@ -25,25 +27,42 @@ add_custom_command(
   COMMENT "Embedding data/newell-teapot.bpt")
 
 add_library(kdtrace_engine
+  src/accel/kd/kd_build_support.cpp
+  src/accel/kd/kd_builder.cpp
+  src/accel/kd/kd_options.cpp
+  src/accel/kd/middle_split_builder.cpp
+  src/accel/kd/sah_builder.cpp
+  src/geometry/triangle_clipping.cpp
+  src/render/camera.cpp
+  src/render/heatmap.cpp
+  src/render/image.cpp
+  src/render/renderer.cpp
   src/scene/bezier_patch.cpp
   src/scene/bpt_reader.cpp
+  src/scene/obj_loader.cpp
   src/scene/obj_writer.cpp
+  src/scene/ply_loader.cpp
+  src/scene/scene_loader.cpp
   src/scene/teapot.cpp
+  src/scene/tinyobjloader.cpp
+  src/scene/vertex_normals.cpp
   src/scene/weld.cpp
-  src/render/image.cpp
   ${TEAPOT_DATA_SOURCE})
 target_include_directories(kdtrace_engine PUBLIC src)
 target_include_directories(kdtrace_engine SYSTEM PRIVATE ${STB_INCLUDE_DIR})
+target_link_libraries(kdtrace_engine PRIVATE assimp::assimp ZLIB::ZLIB)
 target_compile_options(kdtrace_engine PRIVATE -Wall -Wextra -pedantic)
 
 add_executable(kdtrace
-  src/cli/main.cpp
+  src/cli/accelerator_options.cpp
   src/cli/commands.cpp
+  src/cli/main.cpp
   src/cli/output_file.cpp
+  src/cli/progress_bar.cpp
   src/cli/render_command.cpp
   src/cli/statistics_table.cpp
   src/cli/teapot_command.cpp)
-target_link_libraries(kdtrace PRIVATE kdtrace_engine CLI11::CLI11)
+target_link_libraries(kdtrace PRIVATE kdtrace_engine CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(kdtrace PRIVATE -Wall -Wextra -pedantic)
 set_target_properties(kdtrace PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 

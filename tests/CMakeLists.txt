@@ -5,9 +5,11 @@ add_library(test_support STATIC support/run_command.cpp)
 target_include_directories(test_support PUBLIC .)
 
 add_executable(engine_tests
-  bpt_reader_test.cpp
-  committed_teapot_test.cpp
-  teapot_test.cpp)
+  engine/bpt_reader_test.cpp
+  engine/committed_teapot_test.cpp
+  engine/kd_equivalence_test.cpp
+  engine/teapot_test.cpp
+  engine/test_scenes.cpp)
 target_link_libraries(engine_tests PRIVATE kdtrace_engine test_support GTest::gtest_main)
 target_compile_definitions(engine_tests PRIVATE
   KDTRACE_SOURCE_DIR="${CMAKE_SOURCE_DIR}" KDTRACE_BINARY="$<TARGET_FILE:kdtrace>")

@@ -2,29 +2,31 @@
 // The reference accelerator: every ray tests every triangle, in order.
 // Every other accelerator must give exactly its answers.
 
-#include "accel/trace_counters.h"
-#include "geometry/ray.h"
-#include "geometry/triangle_intersection.h"
-#include "scene/mesh.h"
-
-#include <limits>
+#include "accel/query_context.h"
+#include "accel/triangle_soup.h"
 
 namespace kdtrace {
 
 class BruteForce {
 public:
-  explicit BruteForce(const Mesh& mesh) : mesh_(mesh) {}
+  explicit BruteForce(const TriangleSoup& soup) : soup_(soup) {}
 
-  // The nearest hit with t <= t_max; a later triangle at exactly the same t
-  // wins, as in the course's optimised loop.
-  bool nearestHit(const Ray& ray, Hit& nearest, TraceCounters& counters,
-                  float t_max = std::numeric_limits<float>::infinity()) const {
+  template <bool Counting>
+  QueryContext<Counting> makeContext() const {
+    return QueryContext<Counting>();
+  }
+
+  // The nearest hit with t <= t_max; at equal t the later triangle wins, as
+  // in the course's loop with the optimised test.
+  template <typename Test, bool Counting>
+  bool nearestHit(const Ray& ray, float t_max, Hit& nearest, QueryContext<Counting>& context) const {
+    const typename Test::Prepared prepared = Test::prepare(ray);
     bool found = false;
-    for (std::uint32_t i = 0; i < mesh_.triangles.size(); ++i) {
-      ++counters.intersection_tests;
-      if (intersectTriangle(ray, mesh_.vertex(i, 0), mesh_.vertex(i, 1),
-                            mesh_.vertex(i, 2), t_max, nearest)) {
-        ++counters.intersections_found;
+    for (std::uint32_t i = 0; i < soup_.size(); ++i) {
+      context.counter.test();
+      const auto& c = soup_.corners[i];
+      if (Test::intersect(prepared, c[0], c[1], c[2], t_max, nearest)) {
+        context.counter.found();
         nearest.triangle = i;
         t_max = nearest.t;
         found = true;
@@ -34,13 +36,15 @@ public:
   }
 
   // Whether any triangle meets the ray at 0 <= t <= t_max; stops at the first.
-  bool occluded(const Ray& ray, float t_max, TraceCounters& counters) const {
+  template <typename Test, bool Counting>
+  bool occluded(const Ray& ray, float t_max, QueryContext<Counting>& context) const {
+    const typename Test::Prepared prepared = Test::prepare(ray);
     Hit hit;
-    for (std::uint32_t i = 0; i < mesh_.triangles.size(); ++i) {
-      ++counters.intersection_tests;
-      if (intersectTriangle(ray, mesh_.vertex(i, 0), mesh_.vertex(i, 1),
-                            mesh_.vertex(i, 2), t_max, hit)) {
-        ++counters.intersections_found;
+    for (std::uint32_t i = 0; i < soup_.size(); ++i) {
+      context.counter.test();
+      const auto& c = soup_.corners[i];
+      if (Test::intersect(prepared, c[0], c[1], c[2], t_max, hit)) {
+        context.counter.found();
         return true;
       }
     }
@@ -48,7 +52,7 @@ public:
   }
 
 private:
-  const Mesh& mesh_;
+  const TriangleSoup& soup_;
 };
 
 }  // namespace kdtrace

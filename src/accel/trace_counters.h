@@ -1,20 +1,43 @@
 #pragma once
-// Exact work counters of a trace. Each thread keeps its own; they are
-// summed at the end.
+// Exact counts of the work a trace does. Counting is a compile-time choice:
+// Counter<false> has the same members, all doing nothing, so that an
+// uncounted trace carries no trace of the counting.
 
 #include <cstdint>
 
 namespace kdtrace {
 
-struct TraceCounters {
-  std::uint64_t intersection_tests = 0;
-  std::uint64_t intersections_found = 0;
+struct TraceCounts {
+  std::uint64_t intersection_tests = 0;   // ray/triangle tests performed
+  std::uint64_t intersections_found = 0;  // tests that reported a hit
+  std::uint64_t traversal_steps = 0;      // inner nodes visited
+  std::uint64_t leaves_visited = 0;       // leaves visited
 
-  TraceCounters& operator+=(const TraceCounters& o) {
+  TraceCounts& operator+=(const TraceCounts& o) {
     intersection_tests += o.intersection_tests;
     intersections_found += o.intersections_found;
+    traversal_steps += o.traversal_steps;
+    leaves_visited += o.leaves_visited;
     return *this;
   }
+};
+
+template <bool Enabled>
+struct Counter {
+  TraceCounts counts;
+  void test() { ++counts.intersection_tests; }
+  void found() { ++counts.intersections_found; }
+  void step() { ++counts.traversal_steps; }
+  void leaf() { ++counts.leaves_visited; }
+};
+
+template <>
+struct Counter<false> {
+  TraceCounts counts;  // stays zero
+  void test() {}
+  void found() {}
+  void step() {}
+  void leaf() {}
 };
 
 }  // namespace kdtrace

@@ -1,52 +1,144 @@
-// kdtrace render: renders the built-in teapot with the course's camera and
-// lighting and prints the statistics of the trace.
+// kdtrace render [SCENE]: renders a scene through the chosen accelerator and
+// prints the statistics of the trace.
+//
+// The figures come from one counted trace; the trace time from --repeat
+// further traces compiled without counting (their median), so that the
+// counting never distorts the time.
 
-#include "accel/brute_force.h"
+#include "accel/triangle_soup.h"
+#include "cli/accelerator_options.h"
 #include "cli/commands.h"
+#include "cli/output_file.h"
+#include "cli/progress_bar.h"
 #include "cli/statistics_table.h"
+#include "render/heatmap.h"
 #include "render/renderer.h"
+#include "scene/scene_loader.h"
 #include "scene/teapot.h"
 
-#include <chrono>
+#include <algorithm>
 #include <iostream>
 #include <memory>
 
 namespace kdtrace {
+namespace {
+
+struct RenderArguments {
+  std::string scene;  // empty: the built-in teapot
+  int tessellation = kCourseTessellation;
+  int width = 256, height = 256;
+  std::string camera;  // course or auto; empty: course for the built-in teapot
+  std::string test = "optimized";
+  std::string output = "kdtrace.png";
+  std::string stats_json;
+  int repeats = 1;
+  std::vector<std::string> heatmap;  // KIND FILE
+  AcceleratorArguments accelerator;
+};
+
+TriangleTestKind testKind(const std::string& name) {
+  return name == "plain" ? TriangleTestKind::plain
+         : name == "watertight" ? TriangleTestKind::watertight
+                                : TriangleTestKind::optimized;
+}
+
+Bounds3 meshBounds(const Mesh& mesh) {
+  Bounds3 box;
+  for (const Vec3& p : mesh.positions)
+    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) box.extend(p);
+  return box;
+}
+
+double median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  std::size_t n = values.size();
+  return n % 2 ? values[n / 2] : (values[n / 2 - 1] + values[n / 2]) / 2;
+}
+
+void run(const RenderArguments& a) {
+  const bool builtin = a.scene.empty();
+  Mesh mesh = builtin ? makeTeapot(a.tessellation) : loadMesh(a.scene);
+  const std::string camera_kind = a.camera.empty() ? (builtin ? "course" : "auto") : a.camera;
+  const Bounds3 box = meshBounds(mesh);
+  const Camera camera = camera_kind == "course" ? Camera::course(a.width, a.height)
+                                                : Camera::framing(box, a.width, a.height);
+  const CourseLighting lighting =
+      camera_kind == "course" ? CourseLighting() : CourseLighting::relativeTo(camera, box);
+
+  RenderReport report;
+  report.scene = builtin ? "built-in teapot, N = " + std::to_string(a.tessellation) : a.scene;
+  report.triangles = mesh.triangles.size();
+  report.width = a.width;
+  report.height = a.height;
+  report.camera = camera_kind;
+  report.test = a.test;
+  report.accelerator = finishChoice(a.accelerator);
+  report.repeats = a.repeats;
+
+  const TriangleSoup soup(mesh);
+  const Accelerator accelerator = makeAccelerator(soup, report.accelerator);
+  if (const auto* kd = std::get_if<KdAccelerator>(&accelerator)) {
+    report.tree = &kd->tree();
+    report.build_seconds = kd->tree().build_seconds;
+  }
+
+  RenderSettings settings;
+  settings.width = a.width;
+  settings.height = a.height;
+  settings.test = testKind(a.test);
+  if (!a.heatmap.empty()) settings.heatmap = a.heatmap[0] == "tests" ? Heatmap::tests : Heatmap::steps;
+  RenderResult counted;
+  {
+    ProgressBar progress;
+    settings.progress = progress.callback();
+    counted = render(mesh, accelerator, camera, lighting, settings);
+  }
+  settings.counting = false;
+  settings.heatmap = Heatmap::none;
+  settings.progress = nullptr;
+  std::vector<double> times;
+  for (int i = 0; i < a.repeats; ++i) times.push_back(render(mesh, accelerator, camera, lighting, settings).statistics.trace_seconds);
+
+  report.statistics = counted.statistics;
+  report.statistics.trace_seconds = median(times);
+  writeImage(counted.image, a.output);
+  if (!a.heatmap.empty()) writeImage(heatmapImage(counted.heat, a.width, a.height), a.heatmap[1]);
+  if (!a.stats_json.empty()) writeFileAtomically(a.stats_json, toJson(report).dump(2) + "\n");
+  printTable(report, std::cerr);
+}
+
+}  // namespace
 
 void addRenderCommand(CLI::App& app) {
-  struct Options {
-    int width = 256;
-    int height = 256;
-    std::string output = "kdtrace.png";
-  };
-  auto options = std::make_shared<Options>();
-  CLI::App* command = app.add_subcommand(
-      "render", "Render the built-in teapot (course camera) and print statistics");
-  command->add_option("--width", options->width, "image width in pixels")
-      ->check(CLI::Range(1, 16384))
+  auto a = std::make_shared<RenderArguments>();
+  CLI::App* command = app.add_subcommand("render", "Render a scene and print the statistics of the trace");
+  command->add_option("scene", a->scene, "OBJ, PLY or PLY.GZ file (default: the built-in teapot)");
+  command->add_option("--tess", a->tessellation, "the built-in teapot's quads per patch side")
+      ->check(CLI::Range(1, 1000))
       ->capture_default_str();
-  command->add_option("--height", options->height, "image height in pixels")
-      ->check(CLI::Range(1, 16384))
+  command->add_option("--width", a->width, "image width in pixels")->check(CLI::Range(1, 16384))->capture_default_str();
+  command->add_option("--height", a->height, "image height in pixels")->check(CLI::Range(1, 16384))->capture_default_str();
+  command->add_option("--camera", a->camera,
+                      "course (the course's camera and light) or auto (frames the scene); "
+                      "default: course for the built-in teapot, auto otherwise")
+      ->check(CLI::IsMember({"course", "auto"}));
+  command->add_option("--test", a->test, "ray/triangle test: plain, optimized (the course's) or watertight")
+      ->check(CLI::IsMember({"plain", "optimized", "watertight"}))
       ->capture_default_str();
-  command->add_option("-o,--out", options->output, "PNG image to write")->capture_default_str();
-  setAction(command, [options] {
-    Mesh mesh = makeTeapot();
-    BruteForce accelerator(mesh);
-    RenderStatistics statistics;
-    auto start = std::chrono::steady_clock::now();
-    Image image = render(mesh, accelerator, options->width, options->height, statistics);
-    statistics.trace_seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    writePng(image, options->output);
-    StatisticsTable table;
-    table.add("scene", "built-in teapot, N = 10");
-    table.add("triangles", mesh.triangles.size());
-    table.add("image", std::to_string(options->width) + " x " + std::to_string(options->height) +
-                           " -> " + options->output);
-    table.add("accelerator", "brute");
-    addRenderStatistics(table, statistics);
-    table.print(std::cerr);
+  addAcceleratorOptions(*command, a->accelerator);
+  command->add_option("-o,--out", a->output, "image to write: .png, .ppm or .bmp")->capture_default_str();
+  command->add_option("--stats-json", a->stats_json, "also write the statistics as JSON to this file");
+  command->add_option("--repeat", a->repeats, "timed traces (without counting); the median is reported")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  command->add_option("--heatmap", a->heatmap, "KIND FILE: false colours of per-pixel work, KIND tests or steps")
+      ->expected(2)
+      ->each([](const std::string&) {});
+  command->callback([command, a] {
+    if (!a->heatmap.empty() && a->heatmap[0] != "tests" && a->heatmap[0] != "steps")
+      throw CLI::ValidationError("--heatmap", "KIND must be tests or steps, not " + a->heatmap[0]);
   });
+  setAction(command, [a] { run(*a); });
 }
 
 }  // namespace kdtrace

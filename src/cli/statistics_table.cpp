@@ -6,43 +6,103 @@
 namespace kdtrace {
 namespace {
 
-std::string withSeparators(std::uint64_t value) {
+nlohmann::ordered_json configuration(const AcceleratorChoice& choice) {
+  nlohmann::ordered_json c;
+  c["name"] = choice.name;
+  if (choice.isBruteForce()) return c;
+  const KdTreeOptions& kd = choice.kd;
+  c["split"] = toString(kd.split);
+  c["straddle"] = toString(kd.straddle);
+  c["bounds"] = toString(kd.bounds);
+  c["traversal"] = toString(kd.traversal);
+  c["leaf_size"] = kd.leaf_size;
+  c["max_depth"] = kd.max_depth;
+  c["traversal_cost"] = kd.traversal_cost;
+  c["intersection_cost"] = kd.intersection_cost;
+  c["empty_bonus"] = kd.empty_bonus;
+  return c;
+}
+
+std::string grouped(std::uint64_t value) {
   std::string digits = std::to_string(value);
   for (int i = static_cast<int>(digits.size()) - 3; i > 0; i -= 3) digits.insert(i, ",");
   return digits;
 }
 
-std::string perRay(std::uint64_t count, std::uint64_t rays) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.1f", rays ? static_cast<double>(count) / rays : 0.0);
+std::string fixed(double value, int decimals) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.*f", decimals, value);
   return text;
 }
 
 }  // namespace
 
-void StatisticsTable::add(const std::string& name, std::uint64_t value) {
-  add(name, withSeparators(value));
+nlohmann::ordered_json toJson(const RenderReport& r) {
+  const RenderStatistics& s = r.statistics;
+  const TraceCounts total = s.total();
+  nlohmann::ordered_json j;
+  j["scene"] = r.scene;
+  j["triangles"] = r.triangles;
+  j["width"] = r.width;
+  j["height"] = r.height;
+  j["camera"] = r.camera;
+  j["intersection_test"] = r.test;
+  j["accelerator"] = configuration(r.accelerator);
+  j["primary_rays"] = s.primary_rays;
+  j["shadow_rays"] = s.shadow_rays;
+  j["hits"] = s.hits;
+  j["occluded"] = s.occluded;
+  j["intersection_tests"] = total.intersection_tests;
+  j["intersections_found"] = total.intersections_found;
+  j["traversal_steps"] = total.traversal_steps;
+  j["leaves_visited"] = total.leaves_visited;
+  j["primary_intersection_tests"] = s.primary.intersection_tests;
+  j["primary_intersections_found"] = s.primary.intersections_found;
+  j["primary_traversal_steps"] = s.primary.traversal_steps;
+  j["build_seconds"] = r.build_seconds;
+  j["trace_seconds"] = s.trace_seconds;
+  j["repeats"] = r.repeats;
+  j["nodes"] = r.tree ? r.tree->nodes.size() : 0;
+  j["leaves"] = r.tree ? r.tree->leaves : 0;
+  j["max_depth"] = r.tree ? r.tree->max_depth : 0;
+  j["tree_references"] = r.tree ? r.tree->triangle_indices.size() : 0;
+  j["tree_bytes"] = r.tree ? r.tree->bytes() : 0;
+  return j;
 }
 
-void StatisticsTable::print(std::ostream& out) const {
+void printTable(const RenderReport& r, std::ostream& out) {
+  const RenderStatistics& s = r.statistics;
+  const TraceCounts total = s.total();
+  const double rays = std::max<double>(1, double(s.primary_rays + s.shadow_rays));
+  std::vector<std::pair<std::string, std::string>> rows = {
+      {"scene", r.scene},
+      {"triangles", grouped(r.triangles)},
+      {"image", std::to_string(r.width) + " x " + std::to_string(r.height) + ", " + r.camera + " camera"},
+      {"intersection test", r.test},
+      {"accelerator", configuration(r.accelerator).dump()},
+  };
+  if (r.tree) {
+    rows.push_back({"tree", grouped(r.tree->nodes.size()) + " nodes, " + grouped(r.tree->leaves) + " leaves, depth " +
+                                std::to_string(r.tree->max_depth) + ", " + grouped(r.tree->triangle_indices.size()) +
+                                " references, " + grouped(r.tree->bytes()) + " bytes"});
+    rows.push_back({"build time", fixed(r.build_seconds * 1000, 1) + " ms"});
+  }
+  rows.insert(rows.end(), {
+      {"primary rays", grouped(s.primary_rays)},
+      {"shadow rays", grouped(s.shadow_rays)},
+      {"hits", grouped(s.hits)},
+      {"occluded", grouped(s.occluded)},
+      {"intersection tests", grouped(total.intersection_tests) + "  (" + fixed(total.intersection_tests / rays, 2) +
+                                 " per ray; primary " + grouped(s.primary.intersection_tests) + ")"},
+      {"intersections found", grouped(total.intersections_found)},
+      {"traversal steps", grouped(total.traversal_steps) + "  (" + fixed(total.traversal_steps / rays, 2) + " per ray)"},
+      {"leaves visited", grouped(total.leaves_visited)},
+      {"trace time", fixed(s.trace_seconds * 1000, 1) + " ms" +
+                         (r.repeats > 1 ? "  (median of " + std::to_string(r.repeats) + ")" : "")},
+  });
   std::size_t width = 0;
-  for (const auto& row : rows_) width = std::max(width, row.first.size());
-  for (const auto& row : rows_)
-    out << row.first << std::string(width + 2 - row.first.size(), ' ') << row.second << "\n";
-}
-
-void addRenderStatistics(StatisticsTable& table, const RenderStatistics& statistics) {
-  std::uint64_t rays = statistics.primary_rays + statistics.shadow_rays;
-  table.add("primary rays", statistics.primary_rays);
-  table.add("shadow rays", statistics.shadow_rays);
-  table.add("hits", statistics.hits);
-  table.add("occluded", statistics.occluded);
-  table.add("intersection tests", statistics.counters.intersection_tests);
-  table.add("  per ray", perRay(statistics.counters.intersection_tests, rays));
-  table.add("intersections found", statistics.counters.intersections_found);
-  char seconds[32];
-  std::snprintf(seconds, sizeof seconds, "%.3f s", statistics.trace_seconds);
-  table.add("trace time", seconds);
+  for (const auto& row : rows) width = std::max(width, row.first.size());
+  for (const auto& row : rows) out << row.first << std::string(width + 2 - row.first.size(), ' ') << row.second << "\n";
 }
 
 }  // namespace kdtrace

@@ -1,27 +1,33 @@
 #pragma once
-// A two-column table of named figures, printed aligned.
+// The statistics of a render: as an aligned table for people and as JSON
+// for scripts, with the same figures under the same names.
 
+#include "accel/accelerator.h"
 #include "render/renderer.h"
 
-#include <cstdint>
+#include <nlohmann/json.hpp>
+
 #include <ostream>
 #include <string>
-#include <utility>
-#include <vector>
 
 namespace kdtrace {
 
-class StatisticsTable {
-public:
-  void add(const std::string& name, const std::string& value) { rows_.emplace_back(name, value); }
-  // Integers are printed with thousands separators.
-  void add(const std::string& name, std::uint64_t value);
-  void print(std::ostream& out) const;
-
-private:
-  std::vector<std::pair<std::string, std::string>> rows_;
+struct RenderReport {
+  std::string scene;
+  std::size_t triangles = 0;
+  int width = 0, height = 0;
+  std::string camera;
+  std::string test;
+  AcceleratorChoice accelerator;
+  const KdTree* tree = nullptr;  // null for brute force
+  double build_seconds = 0;
+  int repeats = 1;
+  RenderStatistics statistics;  // trace_seconds: the median of the repeats
 };
 
-void addRenderStatistics(StatisticsTable& table, const RenderStatistics& statistics);
+nlohmann::ordered_json toJson(const RenderReport& report);
+
+// The table: one figure a line, integers with thousands separators.
+void printTable(const RenderReport& report, std::ostream& out);
 
 }  // namespace kdtrace

@@ -2,7 +2,8 @@
 // The course's lighting: one white point light, one material, ambient plus
 // diffuse with hard shadows and normals interpolated from the vertices.
 
-#include "geometry/ray.h"
+#include "geometry/bounds3.h"
+#include "render/camera.h"
 #include "scene/mesh.h"
 
 #include <algorithm>
@@ -14,6 +15,19 @@ struct CourseLighting {
   Vec3 material{1.0f, 0.7f, 0.8f};
   float ambient = 0.3f;
   float diffuse = 0.7f;
+
+  // The course's light for other scenes: placed as the course's stands to
+  // its teapot, above, to the right of and behind the camera, about 350
+  // scene radii away.
+  static CourseLighting relativeTo(const Camera& camera, const Bounds3& scene) {
+    CourseLighting lighting;
+    const Vec3 centre = (scene.lo + scene.hi) * 0.5f;
+    const float radius = std::max(length(scene.extent()) * 0.5f, 1e-6f);
+    const Vec3 towards = normalize(camera.rightDirection() * 0.45f + camera.upDirection() * 0.45f -
+                                   camera.viewDirection() * 0.8f);
+    lighting.light = centre + towards * (350 * radius);
+    return lighting;
+  }
 
   // The shadow ray starts just before the hit, at 0.9999 t, as in the
   // course, and reaches the light at t = 1.

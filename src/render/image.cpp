@@ -5,24 +5,61 @@
 #include <stdexcept>
 
 #define STB_IMAGE_WRITE_IMPLEMENTATION
-#define STBI_WRITE_NO_STDIO_FOPEN_WARNINGS
 #include <stb/stb_image_write.h>
 
 namespace kdtrace {
+namespace {
 
-void Image::set(int x, int y, const Vec3& colour) {
-  std::size_t i = (static_cast<std::size_t>(y) * width_ + x) * 3;
-  for (int c = 0; c < 3; ++c)
-    rgb_[i + c] = static_cast<std::uint8_t>(std::clamp(colour[c], 0.0f, 1.0f) * 255 + 0.5f);
+enum class Format { png, ppm, bmp };
+
+Format formatOf(const std::string& path) {
+  std::string extension = path.substr(std::min(path.size(), path.rfind('.') + 1));
+  std::transform(extension.begin(), extension.end(), extension.begin(), ::tolower);
+  if (extension == "png") return Format::png;
+  if (extension == "ppm") return Format::ppm;
+  if (extension == "bmp") return Format::bmp;
+  throw std::runtime_error(path + ": unknown image format (expected .png, .ppm or .bmp)");
 }
 
-void writePng(const Image& image, const std::string& path) {
+bool writePpm(const Image& image, const std::string& path) {
+  FILE* file = std::fopen(path.c_str(), "wb");
+  if (file == nullptr) return false;
+  bool ok = std::fprintf(file, "P6\n%d %d\n255\n", image.width(), image.height()) > 0 &&
+            std::fwrite(image.rgb().data(), 1, image.rgb().size(), file) == image.rgb().size();
+  return std::fclose(file) == 0 && ok;
+}
+
+}  // namespace
+
+void Image::set(int x, int y, const Vec3& colour) {
+  auto byte = [](float c) { return static_cast<std::uint8_t>(std::clamp(c, 0.0f, 1.0f) * 255 + 0.5f); };
+  setBytes(x, y, byte(colour.x), byte(colour.y), byte(colour.z));
+}
+
+void Image::setBytes(int x, int y, std::uint8_t r, std::uint8_t g, std::uint8_t b) {
+  std::size_t i = (static_cast<std::size_t>(y) * width_ + x) * 3;
+  rgb_[i] = r;
+  rgb_[i + 1] = g;
+  rgb_[i + 2] = b;
+}
+
+void writeImage(const Image& image, const std::string& path) {
+  Format format = formatOf(path);
   std::string temporary = path + ".part";
-  if (!stbi_write_png(temporary.c_str(), image.width(), image.height(), 3,
-                      image.rgb().data(), image.width() * 3) ||
-      std::rename(temporary.c_str(), path.c_str()) != 0) {
+  bool written = false;
+  switch (format) {
+    case Format::png:
+      written = stbi_write_png(temporary.c_str(), image.width(), image.height(), 3, image.rgb().data(),
+                               image.width() * 3) != 0;
+      break;
+    case Format::bmp:
+      written = stbi_write_bmp(temporary.c_str(), image.width(), image.height(), 3, image.rgb().data()) != 0;
+      break;
+    case Format::ppm: written = writePpm(image, temporary); break;
+  }
+  if (!written || std::rename(temporary.c_str(), path.c_str()) != 0) {
     std::remove(temporary.c_str());
-    throw std::runtime_error(path + ": cannot write the PNG file");
+    throw std::runtime_error(path + ": cannot write the image");
   }
 }
 

@@ -1,5 +1,5 @@
 #pragma once
-// An 8-bit RGB image, rows from the top, and its PNG file.
+// An 8-bit RGB image, rows from the top, and its files.
 
 #include "geometry/vec3.h"
 
@@ -21,14 +21,16 @@ public:
 
   // Stores a colour with channels in [0, 1] (clamped), rounded to 8 bits.
   void set(int x, int y, const Vec3& colour);
+  void setBytes(int x, int y, std::uint8_t r, std::uint8_t g, std::uint8_t b);
 
 private:
   int width_, height_;
   std::vector<std::uint8_t> rgb_;
 };
 
-// Writes the image as PNG through a temporary file, so that a failure never
-// leaves a half-written file under the name; throws std::runtime_error.
-void writePng(const Image& image, const std::string& path);
+// Writes the image as PNG, PPM (binary) or BMP, chosen by the path's
+// extension, through a temporary file so that a failure never leaves a
+// half-written file; throws std::runtime_error naming the path.
+void writeImage(const Image& image, const std::string& path);
 
 }  // namespace kdtrace

@@ -1,13 +1,17 @@
 #pragma once
-// Renders a mesh with the course's camera and lighting through an
-// accelerator, counting the work done.
+// Renders a mesh through an accelerator: one primary ray per pixel, column
+// by column as the course does, and one shadow ray per hit, shaded with
+// the course's lighting. Counting is a compile-time choice inside, so that
+// an uncounted render runs without it.
 
-#include "accel/trace_counters.h"
-#include "render/course_camera.h"
+#include "accel/accelerator.h"
+#include "geometry/triangle_tests.h"
+#include "render/camera.h"
 #include "render/course_shading.h"
 #include "render/image.h"
 
-#include <cstdint>
+#include <functional>
+#include <vector>
 
 namespace kdtrace {
 
@@ -16,32 +20,38 @@ struct RenderStatistics {
   std::uint64_t shadow_rays = 0;
   std::uint64_t hits = 0;
   std::uint64_t occluded = 0;
-  TraceCounters counters;
+  TraceCounts primary;  // the work of the primary rays
+  TraceCounts shadow;   // the work of the shadow rays
   double trace_seconds = 0;
+
+  TraceCounts total() const {
+    TraceCounts sum = primary;
+    sum += shadow;
+    return sum;
+  }
 };
 
-// Traces one primary ray per pixel, column by column as the course does,
-// and one shadow ray per hit. Accelerator needs nearestHit and occluded.
-template <typename Accelerator>
-Image render(const Mesh& mesh, const Accelerator& accelerator, int width, int height,
-             RenderStatistics& statistics) {
-  Image image(width, height);
-  CourseCamera camera(width, height);
-  CourseLighting lighting;
-  for (int x = 0; x < width; ++x) {
-    for (int y = 0; y < height; ++y) {
-      Ray ray = camera.primaryRay(x, y);
-      ++statistics.primary_rays;
-      Hit hit;
-      if (!accelerator.nearestHit(ray, hit, statistics.counters)) continue;
-      ++statistics.hits;
-      ++statistics.shadow_rays;
-      bool in_shadow = accelerator.occluded(lighting.shadowRay(ray, hit), 1.0f, statistics.counters);
-      statistics.occluded += in_shadow;
-      image.set(x, y, lighting.shade(mesh, ray, hit, in_shadow));
-    }
-  }
-  return image;
-}
+enum class Heatmap { none, tests, steps };
+
+struct RenderSettings {
+  int width = 256;
+  int height = 256;
+  TriangleTestKind test = TriangleTestKind::optimized;
+  bool counting = true;
+  Heatmap heatmap = Heatmap::none;  // needs counting
+  // Called after each column with the fraction done (may be empty).
+  std::function<void(double)> progress;
+};
+
+struct RenderResult {
+  Image image{0, 0};
+  RenderStatistics statistics;
+  // Per pixel, row by row: the intersection tests or traversal steps of its
+  // primary and shadow ray (empty without a heatmap).
+  std::vector<std::uint32_t> heat;
+};
+
+RenderResult render(const Mesh& mesh, const Accelerator& accelerator, const Camera& camera,
+                    const CourseLighting& lighting, const RenderSettings& settings);
 
 }  // namespace kdtrace

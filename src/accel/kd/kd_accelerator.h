@@ -1,0 +1,223 @@
+#pragma once
+// Ray queries through a k-d tree, by the traversal its options name:
+//  - recursive (the assignment's): a node whose box the ray misses is
+//    skipped; otherwise both children are searched, below then above, and
+//    then the node's own list;
+//  - ordered: front to back along the ray, cutting its parameter interval
+//    at each split plane (cells) or with each child's box (tight bounds),
+//    with a stack of the far children; the search ends as soon as the
+//    nearest hit lies before the next node on the stack.
+// Both return exactly brute force's answer: among hits at the same t the
+// triangle with the highest index wins, as in brute force's loop.
+
+#include "accel/kd/kd_tree.h"
+#include "accel/query_context.h"
+#include "accel/triangle_soup.h"
+
+#include <limits>
+
+namespace kdtrace {
+
+class KdAccelerator {
+public:
+  KdAccelerator(const TriangleSoup& soup, KdTree tree) : soup_(soup), tree_(std::move(tree)) {}
+
+  const KdTree& tree() const { return tree_; }
+
+  template <bool Counting>
+  QueryContext<Counting> makeContext() const {
+    return QueryContext<Counting>(tree_.options.usesMailbox() ? soup_.size() : 0,
+                                  tree_.max_depth + 2);
+  }
+
+  template <typename Test, bool Counting>
+  bool nearestHit(const Ray& ray, float t_max, Hit& nearest, QueryContext<Counting>& context) const {
+    return query<Test, false>(ray, t_max, nearest, context);
+  }
+
+  template <typename Test, bool Counting>
+  bool occluded(const Ray& ray, float t_max, QueryContext<Counting>& context) const {
+    Hit hit;
+    return query<Test, true>(ray, t_max, hit, context);
+  }
+
+private:
+  // The search state of one ray.
+  template <typename Test>
+  struct Search {
+    typename Test::Prepared prepared;
+    float t_max;   // the nearest hit so far, or the ray's end
+    bool found = false;
+  };
+
+  template <typename Test, bool AnyHit, bool Counting>
+  bool query(const Ray& ray, float t_max, Hit& nearest, QueryContext<Counting>& context) const {
+    if (tree_.nodes.empty()) return false;
+    context.mailbox.nextRay();
+    Search<Test> search{Test::prepare(ray), t_max};
+    if (tree_.options.traversal == Traversal::recursive) {
+      visitRecursively<Test, AnyHit>(0, ray, search, nearest, context);
+    } else {
+      visitInOrder<Test, AnyHit>(ray, search, nearest, context);
+    }
+    return search.found;
+  }
+
+  // Tests the node's own triangles; true when an any-hit query is answered.
+  template <typename Test, bool AnyHit, bool Counting>
+  bool testTriangles(const KdNode& node, Search<Test>& search, Hit& nearest,
+                     QueryContext<Counting>& context) const {
+    const bool mailbox = tree_.options.usesMailbox();
+    for (std::uint32_t i = node.first; i < node.first + node.count; ++i) {
+      std::uint32_t triangle = tree_.triangle_indices[i];
+      if (mailbox && !context.mailbox.firstVisit(triangle)) continue;
+      context.counter.test();
+      const auto& c = soup_.corners[triangle];
+      Hit hit;
+      if (!Test::intersect(search.prepared, c[0], c[1], c[2], search.t_max, hit)) continue;
+      context.counter.found();
+      if (AnyHit) {
+        search.found = true;
+        return true;
+      }
+      // At equal t, brute force ends with the highest index.
+      if (search.found && hit.t == search.t_max && triangle < nearest.triangle) continue;
+      nearest = hit;
+      nearest.triangle = triangle;
+      search.t_max = hit.t;
+      search.found = true;
+    }
+    return false;
+  }
+
+  // The assignment's search. Box tests ignore the nearest hit so far, as the
+  // course's do, so that both count the same intersection tests.
+  template <typename Test, bool AnyHit, bool Counting>
+  bool visitRecursively(std::uint32_t index, const Ray& ray, Search<Test>& search, Hit& nearest,
+                        QueryContext<Counting>& context) const {
+    float t_enter, t_exit;
+    if (!tree_.boxes[index].intersect(ray, std::numeric_limits<float>::infinity(), t_enter, t_exit))
+      return false;
+    const KdNode& node = tree_.nodes[index];
+    if (node.isLeaf()) {
+      context.counter.leaf();
+    } else {
+      context.counter.step();
+      if (visitRecursively<Test, AnyHit>(index + 1, ray, search, nearest, context) ||
+          visitRecursively<Test, AnyHit>(node.aboveChild(), ray, search, nearest, context))
+        return true;
+    }
+    return testTriangles<Test, AnyHit>(node, search, nearest, context);
+  }
+
+  template <typename Test, bool AnyHit, bool Counting>
+  void visitInOrder(const Ray& ray, Search<Test>& search, Hit& nearest,
+                    QueryContext<Counting>& context) const {
+    TraversalEntry current{0, 0, 0};
+    if (!tree_.boxes[0].intersect(ray, search.t_max, current.t_enter, current.t_exit)) return;
+    std::size_t stack_size = 0;
+    const bool tight = tree_.options.bounds == ChildBounds::tight;
+    while (true) {
+      const KdNode& node = tree_.nodes[current.node];
+      if (node.isLeaf()) {
+        context.counter.leaf();
+      } else {
+        context.counter.step();
+      }
+      if (node.count > 0 && testTriangles<Test, AnyHit>(node, search, nearest, context)) return;
+      TraversalEntry far;
+      int next = node.isLeaf() ? 0
+                 : tight       ? chooseByBoxes(node, current, ray, search.t_max, far)
+                               : chooseBySplit(node, current, ray, far);
+      if (next == 2) context.stack[stack_size++] = far;
+      if (next == 0) {
+        // The next waiting node that can still hold a nearer hit. Nodes on
+        // the stack mostly come front to back, but not always (a ray in a
+        // split plane visits both sides over the same interval), so each
+        // one is checked rather than the first too far ending the search.
+        do {
+          if (stack_size == 0) return;
+          current = context.stack[--stack_size];
+        } while (current.t_enter > search.t_max * kSlack);
+      }
+    }
+  }
+
+  // A few units in the last place: the slab test's rounding must not prune
+  // a node that holds a hit at exactly the nearest t (a tie).
+  static constexpr float kSlack = 1 + 4 * std::numeric_limits<float>::epsilon();
+
+  // Cells: the split plane cuts the ray's interval. Returns how many
+  // children to visit (0, 1, or 2 with far to be pushed) and moves current
+  // to the first of them. Within a relative slack of the plane both are
+  // visited, so rounding never skips a cell the ray touches.
+  int chooseBySplit(const KdNode& node, TraversalEntry& current, const Ray& ray,
+                    TraversalEntry& far) const {
+    const int axis = node.axis();
+    const float origin = ray.origin[axis], direction = ray.direction[axis];
+    const std::uint32_t below = current.node + 1, above = node.aboveChild();
+    if (direction == 0) {
+      if (origin != node.split) {
+        current.node = origin < node.split ? below : above;
+        return 1;
+      }
+      far = {above, current.t_enter, current.t_exit};
+      current.node = below;
+      return 2;
+    }
+    const bool below_first = origin < node.split || (origin == node.split && direction < 0);
+    const std::uint32_t near_child = below_first ? below : above;
+    const std::uint32_t far_child = below_first ? above : below;
+    if (origin == node.split) {
+      // Starting on the plane: the ray enters the near side at once, but a
+      // triangle lying in the plane (stored on one side) may hold its hit at t = 0.
+      far = {far_child, current.t_enter, current.t_enter};
+      current.node = near_child;
+      return 2;
+    }
+    const float t_split = (node.split - origin) / direction;
+    if (t_split > current.t_exit * kSlack || t_split < 0) {
+      current.node = near_child;
+      return 1;
+    }
+    if (t_split * kSlack < current.t_enter) {
+      current.node = far_child;
+      return 1;
+    }
+    far = {far_child, std::min(t_split, current.t_exit), current.t_exit};
+    current = {near_child, current.t_enter, std::max(t_split, current.t_enter)};
+    return 2;
+  }
+
+  // Tight boxes: each child's own box cuts the ray's interval.
+  int chooseByBoxes(const KdNode& node, TraversalEntry& current, const Ray& ray, float t_max,
+                    TraversalEntry& far) const {
+    const bool below_first = ray.direction[node.axis()] >= 0;
+    const std::uint32_t first = below_first ? current.node + 1 : node.aboveChild();
+    const std::uint32_t second = below_first ? node.aboveChild() : current.node + 1;
+    TraversalEntry a{first, 0, 0}, b{second, 0, 0};
+    const float t_end = std::min(t_max * kSlack, current.t_exit);
+    bool hit_a = clipToBox(a, ray, current.t_enter, t_end);
+    bool hit_b = clipToBox(b, ray, current.t_enter, t_end);
+    if (hit_a && hit_b) {
+      far = b;
+      current = a;
+      return 2;
+    }
+    if (!hit_a && !hit_b) return 0;
+    current = hit_a ? a : b;
+    return 1;
+  }
+
+  bool clipToBox(TraversalEntry& entry, const Ray& ray, float t_enter, float t_exit) const {
+    const Bounds3& box = tree_.boxes[entry.node];
+    if (box.isEmpty() || !box.intersect(ray, t_exit, entry.t_enter, entry.t_exit)) return false;
+    entry.t_enter = std::max(entry.t_enter, t_enter);
+    return entry.t_enter <= entry.t_exit;
+  }
+
+  const TriangleSoup& soup_;
+  KdTree tree_;
+};
+
+}  // namespace kdtrace

@@ -1,0 +1,71 @@
+#include "accel/kd/kd_build_support.h"
+
+#include "geometry/triangle_clipping.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace kdtrace {
+
+std::vector<KdReference> initialReferences(const TriangleSoup& soup, Bounds3& scene_box) {
+  std::vector<KdReference> references;
+  references.reserve(soup.size());
+  scene_box = Bounds3();
+  for (std::uint32_t i = 0; i < soup.size(); ++i) {
+    if (soup.isNonFinite(i)) continue;
+    references.push_back({i, soup.bounds(i)});
+    scene_box.extend(references.back().bounds);
+  }
+  return references;
+}
+
+Bounds3 boundsInCell(const TriangleSoup& soup, std::uint32_t triangle, const Bounds3& reference,
+                     const Bounds3& cell, StraddlePolicy policy) {
+  if (policy == StraddlePolicy::clip) {
+    return clippedBounds(soup.corners[triangle], Bounds3::intersection(reference, cell));
+  }
+  return Bounds3::intersection(reference, cell);
+}
+
+unsigned depthLimit(const KdTreeOptions& options, std::size_t triangles) {
+  if (options.max_depth > 0) return options.max_depth;
+  if (options.split == SplitMethod::middle && options.straddle == StraddlePolicy::node)
+    return ~0u;
+  return 8 + static_cast<unsigned>(std::lround(1.3 * std::log2(std::max<std::size_t>(triangles, 1))));
+}
+
+KdTreeWriter::KdTreeWriter(const KdTreeOptions& options, std::size_t triangles)
+    : budget_(std::max<std::size_t>(16 * triangles, 1u << 20)) {
+  tree_.options = options;
+}
+
+std::uint32_t KdTreeWriter::addNode(const Bounds3& box) {
+  tree_.nodes.emplace_back();
+  tree_.boxes.push_back(box);
+  return static_cast<std::uint32_t>(tree_.nodes.size() - 1);
+}
+
+void KdTreeWriter::setTriangles(std::uint32_t node, const std::vector<KdReference>& references) {
+  tree_.nodes[node].first = static_cast<std::uint32_t>(tree_.triangle_indices.size());
+  tree_.nodes[node].count = static_cast<std::uint32_t>(references.size());
+  for (const KdReference& r : references) tree_.triangle_indices.push_back(r.triangle);
+}
+
+void KdTreeWriter::makeLeaf(std::uint32_t node, const std::vector<KdReference>& references,
+                            unsigned depth) {
+  setTriangles(node, references);
+  ++tree_.leaves;
+  tree_.max_depth = std::max(tree_.max_depth, depth);
+}
+
+void KdTreeWriter::makeInner(std::uint32_t node, int axis, float split, std::uint32_t above_child) {
+  tree_.nodes[node].makeInner(axis, split, above_child);
+}
+
+Bounds3 tightBox(const std::vector<KdReference>& references, const Bounds3& cell) {
+  Bounds3 box;
+  for (const KdReference& r : references) box.extend(r.bounds);
+  return box.isEmpty() ? box : Bounds3::intersection(box, cell);
+}
+
+}  // namespace kdtrace

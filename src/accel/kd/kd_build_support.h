@@ -1,0 +1,61 @@
+#pragma once
+// What both k-d tree builders share: the references they sort into nodes,
+// the bounds a straddling triangle has in a child, the writer that lays the
+// nodes out, and the limits that keep degenerate input from running away.
+
+#include "accel/kd/kd_tree.h"
+#include "accel/triangle_soup.h"
+
+#include <vector>
+
+namespace kdtrace {
+
+// A triangle as a node holds it: its index and its bounds within the
+// node's cell (the whole triangle's box unless it was split off).
+struct KdReference {
+  std::uint32_t triangle;
+  Bounds3 bounds;
+};
+
+// The references of all triangles that can be hit (those with a NaN or
+// infinite coordinate cannot, and stay out of the tree), and their box.
+std::vector<KdReference> initialReferences(const TriangleSoup& soup, Bounds3& scene_box);
+
+// The bounds of a straddling triangle in a child's cell: its clipped part
+// (StraddlePolicy::clip) or its box cut to the cell (StraddlePolicy::both).
+// Empty when a clipped triangle misses the cell.
+Bounds3 boundsInCell(const TriangleSoup& soup, std::uint32_t triangle, const Bounds3& reference,
+                     const Bounds3& cell, StraddlePolicy policy);
+
+// The depth limit for N triangles: the options' or 8 + 1.3 log2(N).
+unsigned depthLimit(const KdTreeOptions& options, std::size_t triangles);
+
+// Writes nodes in depth-first order and keeps the build's figures.
+class KdTreeWriter {
+public:
+  KdTreeWriter(const KdTreeOptions& options, std::size_t triangles);
+
+  // Appends a node with its box; its triangles and kind are set later.
+  std::uint32_t addNode(const Bounds3& box);
+  // Gives the node its own triangle list (a leaf's, or straddlers').
+  void setTriangles(std::uint32_t node, const std::vector<KdReference>& references);
+  void makeLeaf(std::uint32_t node, const std::vector<KdReference>& references, unsigned depth);
+  void makeInner(std::uint32_t node, int axis, float split, std::uint32_t above_child);
+
+  // False once the tree holds 16 references per triangle (and at least a
+  // million): a guard against input whose triangles all overlap, which
+  // would otherwise be copied into both children level after level.
+  bool withinBudget() const { return tree_.triangle_indices.size() < budget_; }
+
+  std::uint32_t nodeCount() const { return static_cast<std::uint32_t>(tree_.nodes.size()); }
+  KdTree finish() { return std::move(tree_); }
+
+private:
+  KdTree tree_;
+  std::size_t budget_;
+};
+
+// The box of the references, within the cell.
+Bounds3 tightBox(const std::vector<KdReference>& references, const Bounds3& cell);
+
+}  // namespace kdtrace

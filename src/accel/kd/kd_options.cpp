@@ -1,0 +1,27 @@
+#include "accel/kd/kd_options.h"
+
+namespace kdtrace {
+
+KdTreeOptions classicOptions() { return KdTreeOptions{}; }
+
+KdTreeOptions fastOptions() {
+  KdTreeOptions options;
+  options.split = SplitMethod::sah;
+  options.straddle = StraddlePolicy::clip;
+  options.bounds = ChildBounds::cell;
+  options.traversal = Traversal::ordered;
+  options.leaf_size = 1;
+  return options;
+}
+
+std::string toString(SplitMethod m) { return m == SplitMethod::middle ? "middle" : "sah"; }
+
+std::string toString(StraddlePolicy p) {
+  return p == StraddlePolicy::node ? "node" : p == StraddlePolicy::both ? "both" : "clip";
+}
+
+std::string toString(ChildBounds b) { return b == ChildBounds::cell ? "cell" : "tight"; }
+
+std::string toString(Traversal t) { return t == Traversal::recursive ? "recursive" : "ordered"; }
+
+}  // namespace kdtrace

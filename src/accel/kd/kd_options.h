@@ -1,0 +1,63 @@
+#pragma once
+// The choices that make a k-d tree variant: how nodes are split, where
+// triangles that straddle a split go, which box a child gets, and how rays
+// walk the tree. Each improvement the assignment's remarks name is one of
+// them, so its effect can be measured alone.
+
+#include <cstdint>
+#include <string>
+
+namespace kdtrace {
+
+enum class SplitMethod {
+  middle,  // the middle of the node box's longest axis (the assignment)
+  sah,     // the surface area heuristic, from events sorted once (remark 1)
+};
+
+enum class StraddlePolicy {
+  node,  // kept in the inner node's own list (the assignment)
+  both,  // in both children; a mailbox stops repeated tests (remark 4)
+  clip,  // in both children, clipped to each child's box ("perfect splits", remark 4)
+};
+
+enum class ChildBounds {
+  cell,   // the half of the parent's box
+  tight,  // shrunk to the triangles the child holds (remark 2)
+};
+
+enum class Traversal {
+  recursive,  // children first, then the node's list (the assignment)
+  ordered,    // front to back with the slab test's parameters; stops early (remark 3)
+};
+
+struct KdTreeOptions {
+  SplitMethod split = SplitMethod::middle;
+  StraddlePolicy straddle = StraddlePolicy::node;
+  ChildBounds bounds = ChildBounds::cell;
+  Traversal traversal = Traversal::recursive;
+  // Nodes with fewer triangles become leaves (middle split; the SAH
+  // decides by cost, but never splits fewer than this).
+  unsigned leaf_size = 16;
+  // 0: 8 + 1.3 log2(N), as pbrt. The middle split with straddle=node needs
+  // no limit: rounding ends every chain of halvings.
+  unsigned max_depth = 0;
+  // The SAH's costs: one traversal step, one intersection test, and the
+  // discount for a split that cuts off empty space.
+  float traversal_cost = 1.0f;
+  float intersection_cost = 1.5f;
+  float empty_bonus = 0.2f;
+
+  bool usesMailbox() const { return straddle != StraddlePolicy::node; }
+};
+
+// The assignment's tree, exactly.
+KdTreeOptions classicOptions();
+// The best combination measured on the course scene.
+KdTreeOptions fastOptions();
+
+std::string toString(SplitMethod);
+std::string toString(StraddlePolicy);
+std::string toString(ChildBounds);
+std::string toString(Traversal);
+
+}  // namespace kdtrace

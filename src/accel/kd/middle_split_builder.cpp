@@ -1,0 +1,102 @@
+// The assignment's build: each node's box is split in the middle of its
+// longest axis, recursively, until fewer than leaf_size triangles remain.
+
+#include "accel/kd/kd_build_support.h"
+#include "accel/kd/kd_builder.h"
+
+namespace kdtrace {
+namespace {
+
+class MiddleSplitBuilder {
+public:
+  MiddleSplitBuilder(const TriangleSoup& soup, const KdTreeOptions& options)
+      : soup_(soup), options_(options), writer_(options, soup.size()),
+        depth_limit_(depthLimit(options, soup.size())) {}
+
+  KdTree build() {
+    Bounds3 scene_box;
+    std::vector<KdReference> references = initialReferences(soup_, scene_box);
+    buildNode(references, scene_box, 0);
+    return writer_.finish();
+  }
+
+private:
+  struct Partition {
+    std::vector<KdReference> below, above, here;
+  };
+
+  void buildNode(std::vector<KdReference>& references, const Bounds3& box, unsigned depth) {
+    std::uint32_t node = writer_.addNode(box);
+    int axis = box.longestAxis();
+    float split = (box.lo[axis] + box.hi[axis]) / 2;
+    // Once rounding leaves a half as large as the whole, halving makes no
+    // progress (a box a few floating-point steps wide, or infinite).
+    bool halves_shrink = box.lo[axis] < split && split < box.hi[axis];
+    if (references.size() < options_.leaf_size || depth >= depth_limit_ || !halves_shrink ||
+        !writer_.withinBudget()) {
+      writer_.makeLeaf(node, references, depth);
+      return;
+    }
+    Bounds3 below_cell = box, above_cell = box;
+    below_cell.hi[axis] = split;
+    above_cell.lo[axis] = split;
+    Partition parts = partition(references, axis, split, below_cell, above_cell);
+    // Copying every triangle into both children is no progress either.
+    if (parts.below.size() == references.size() && parts.above.size() == references.size()) {
+      writer_.makeLeaf(node, references, depth);
+      return;
+    }
+    std::vector<KdReference>().swap(references);  // the parent's list is no longer needed
+    writer_.setTriangles(node, parts.here);
+    bool tight = options_.bounds == ChildBounds::tight;
+    buildNode(parts.below, tight ? tightBox(parts.below, below_cell) : below_cell, depth + 1);
+    std::uint32_t above = writer_.nodeCount();
+    buildNode(parts.above, tight ? tightBox(parts.above, above_cell) : above_cell, depth + 1);
+    writer_.makeInner(node, axis, split, above);
+  }
+
+  // With straddle=node, a triangle with a vertex in both closed halves
+  // stays here (the assignment's rule: within the node's box, a vertex
+  // lies in the lower half when its coordinate is <= split). Otherwise a
+  // triangle goes to the side its box reaches into, to both when it
+  // crosses the plane, and a triangle lying in the plane goes below.
+  Partition partition(const std::vector<KdReference>& references, int axis, float split,
+                      const Bounds3& below_cell, const Bounds3& above_cell) const {
+    Partition parts;
+    for (const KdReference& r : references) {
+      float lo = r.bounds.lo[axis], hi = r.bounds.hi[axis];
+      if (options_.straddle == StraddlePolicy::node) {
+        bool in_below = lo <= split, in_above = hi >= split;
+        (in_below && in_above ? parts.here : in_below ? parts.below : parts.above).push_back(r);
+        continue;
+      }
+      bool in_below = lo < split || (lo == split && hi == split);
+      bool in_above = hi > split;
+      if (in_below && in_above) {
+        addClipped(r, below_cell, parts.below);
+        addClipped(r, above_cell, parts.above);
+      } else {
+        (in_below ? parts.below : parts.above).push_back(r);
+      }
+    }
+    return parts;
+  }
+
+  void addClipped(const KdReference& r, const Bounds3& cell, std::vector<KdReference>& side) const {
+    Bounds3 bounds = boundsInCell(soup_, r.triangle, r.bounds, cell, options_.straddle);
+    if (!bounds.isEmpty()) side.push_back({r.triangle, bounds});
+  }
+
+  const TriangleSoup& soup_;
+  const KdTreeOptions& options_;
+  KdTreeWriter writer_;
+  unsigned depth_limit_;
+};
+
+}  // namespace
+
+KdTree buildMiddleSplitTree(const TriangleSoup& soup, const KdTreeOptions& options) {
+  return MiddleSplitBuilder(soup, options).build();
+}
+
+}  // namespace kdtrace

@@ -1,0 +1,53 @@
+#include "cli/accelerator_options.h"
+
+namespace kdtrace {
+
+void addAcceleratorOptions(CLI::App& command, AcceleratorArguments& a) {
+  command.add_option("--accel", a.accel,
+                     "brute (every triangle), classic (the assignment's tree), fast (the best "
+                     "measured tree) or kd (the assignment's tree refined by the options below)")
+      ->check(CLI::IsMember({"brute", "classic", "fast", "kd"}))
+      ->capture_default_str();
+  command.add_option("--split", a.split, "k-d tree split: middle (of the longest axis) or sah")
+      ->check(CLI::IsMember({"middle", "sah"}));
+  command.add_option("--straddle", a.straddle,
+                     "triangles crossing a split: node (kept there), both (both children, "
+                     "mailbox) or clip (both children, clipped)")
+      ->check(CLI::IsMember({"node", "both", "clip"}));
+  command.add_option("--bounds", a.bounds, "child boxes: cell (halves) or tight (shrunk to the triangles)")
+      ->check(CLI::IsMember({"cell", "tight"}));
+  command.add_option("--traversal", a.traversal, "recursive (children, then own list) or ordered (front to back)")
+      ->check(CLI::IsMember({"recursive", "ordered"}));
+  command.add_option("--leaf-size", a.leaf_size, "nodes with fewer triangles become leaves (classic: 16)")
+      ->check(CLI::Range(1u, 1000000u));
+  command.add_option("--max-depth", a.max_depth, "depth limit (default: 8 + 1.3 log2 N)")
+      ->check(CLI::Range(1u, 1000u));
+  command.add_option("--traversal-cost", a.traversal_cost, "SAH cost of a traversal step (default 1)")
+      ->check(CLI::PositiveNumber);
+  command.add_option("--intersection-cost", a.intersection_cost, "SAH cost of a test (default 1.5)")
+      ->check(CLI::PositiveNumber);
+  command.add_option("--empty-bonus", a.empty_bonus, "SAH discount for cutting off empty space (default 0.2)")
+      ->check(CLI::Range(0.0f, 0.99f));
+}
+
+AcceleratorChoice finishChoice(const AcceleratorArguments& a) {
+  AcceleratorChoice choice;
+  choice.name = a.accel;
+  choice.kd = a.accel == "fast" ? fastOptions() : classicOptions();
+  KdTreeOptions& kd = choice.kd;
+  if (!a.split.empty()) kd.split = a.split == "sah" ? SplitMethod::sah : SplitMethod::middle;
+  if (!a.straddle.empty())
+    kd.straddle = a.straddle == "node" ? StraddlePolicy::node
+                  : a.straddle == "both" ? StraddlePolicy::both
+                                         : StraddlePolicy::clip;
+  if (!a.bounds.empty()) kd.bounds = a.bounds == "tight" ? ChildBounds::tight : ChildBounds::cell;
+  if (!a.traversal.empty()) kd.traversal = a.traversal == "ordered" ? Traversal::ordered : Traversal::recursive;
+  if (a.leaf_size > 0) kd.leaf_size = a.leaf_size;
+  if (a.max_depth > 0) kd.max_depth = a.max_depth;
+  if (a.traversal_cost > 0) kd.traversal_cost = a.traversal_cost;
+  if (a.intersection_cost > 0) kd.intersection_cost = a.intersection_cost;
+  if (a.empty_bonus >= 0) kd.empty_bonus = a.empty_bonus;
+  return choice;
+}
+
+}  // namespace kdtrace

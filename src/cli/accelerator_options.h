@@ -1,0 +1,24 @@
+#pragma once
+// The command line's choice of accelerator: --accel brute|classic|fast|kd
+// and the k-d tree's options, which refine the preset.
+
+#include "accel/accelerator.h"
+
+#include <CLI/CLI.hpp>
+
+namespace kdtrace {
+
+// Registers the options on command; choice is filled in by finishChoice.
+struct AcceleratorArguments {
+  std::string accel = "fast";
+  std::string split, straddle, bounds, traversal;
+  unsigned leaf_size = 0, max_depth = 0;
+  float traversal_cost = -1, intersection_cost = -1, empty_bonus = -1;
+};
+
+void addAcceleratorOptions(CLI::App& command, AcceleratorArguments& arguments);
+
+// The preset named by --accel with the explicitly given options applied.
+AcceleratorChoice finishChoice(const AcceleratorArguments& arguments);
+
+}  // namespace kdtrace

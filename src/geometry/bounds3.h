@@ -1,0 +1,93 @@
+#pragma once
+// An axis-aligned box with closed bounds, and the slab test.
+
+#include "geometry/ray.h"
+
+#include <algorithm>
+#include <limits>
+
+namespace kdtrace {
+
+struct Bounds3 {
+  // The empty box: extending it by anything gives that thing's box.
+  Vec3 lo{std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity(),
+          std::numeric_limits<float>::infinity()};
+  Vec3 hi{-std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity(),
+          -std::numeric_limits<float>::infinity()};
+
+  Bounds3() = default;
+  Bounds3(const Vec3& lo, const Vec3& hi) : lo(lo), hi(hi) {}
+
+  bool isEmpty() const { return !(lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z); }
+
+  // NaN coordinates never enter the box.
+  void extend(const Vec3& p) {
+    for (int axis = 0; axis < 3; ++axis) {
+      if (p[axis] < lo[axis]) lo[axis] = p[axis];
+      if (p[axis] > hi[axis]) hi[axis] = p[axis];
+    }
+  }
+
+  void extend(const Bounds3& b) {
+    extend(b.lo);
+    extend(b.hi);
+  }
+
+  bool contains(const Vec3& p) const {
+    return lo.x <= p.x && p.x <= hi.x && lo.y <= p.y && p.y <= hi.y && lo.z <= p.z && p.z <= hi.z;
+  }
+
+  Vec3 extent() const { return hi - lo; }
+
+  float surfaceArea() const {
+    if (isEmpty()) return 0;
+    Vec3 d = extent();
+    return 2 * (d.x * d.y + d.y * d.z + d.z * d.x);
+  }
+
+  // The longest axis; the first of equally long ones.
+  int longestAxis() const {
+    Vec3 d = extent();
+    int axis = 0;
+    if (d.y > d[axis]) axis = 1;
+    if (d.z > d[axis]) axis = 2;
+    return axis;
+  }
+
+  // The common part of two boxes (empty when they do not meet).
+  static Bounds3 intersection(const Bounds3& a, const Bounds3& b) {
+    Bounds3 r;
+    for (int axis = 0; axis < 3; ++axis) {
+      r.lo[axis] = std::max(a.lo[axis], b.lo[axis]);
+      r.hi[axis] = std::min(a.hi[axis], b.hi[axis]);
+    }
+    return r;
+  }
+
+  // The slab test: the parameter interval [t_enter, t_exit] within
+  // [0, t_max] where the ray is inside the box; false when it is empty. The
+  // far end is widened by four units in the last place so that rounding
+  // never loses a ray grazing the box (the classic program's test, to the
+  // bit, so that both count the same intersection tests).
+  bool intersect(const Ray& ray, float t_max, float& t_enter, float& t_exit) const {
+    constexpr float slack = 1 + 4 * std::numeric_limits<float>::epsilon();
+    t_enter = 0;
+    t_exit = t_max;
+    for (int axis = 0; axis < 3; ++axis) {
+      float d = ray.direction[axis];
+      if (d == 0) {
+        if (!(lo[axis] <= ray.origin[axis] && ray.origin[axis] <= hi[axis])) return false;
+        continue;
+      }
+      float t_near = (lo[axis] - ray.origin[axis]) / d;
+      float t_far = (hi[axis] - ray.origin[axis]) / d;
+      if (t_near > t_far) std::swap(t_near, t_far);
+      t_enter = std::max(t_enter, t_near);
+      t_exit = std::min(t_exit, t_far * slack);
+      if (!(t_enter <= t_exit)) return false;
+    }
+    return true;
+  }
+};
+
+}  // namespace kdtrace

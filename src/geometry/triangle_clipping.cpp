@@ -1,0 +1,58 @@
+#include "geometry/triangle_clipping.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace kdtrace {
+namespace {
+
+// A convex polygon: a triangle clipped by k planes has at most 3 + k corners.
+struct Polygon {
+  std::array<Vec3, 9> corners;
+  int size = 0;
+};
+
+// Keeps the part of the polygon on the side of the plane x[axis] = position
+// where sign * (x[axis] - position) >= 0.
+Polygon clip(const Polygon& in, int axis, float position, float sign) {
+  Polygon out;
+  for (int i = 0; i < in.size; ++i) {
+    const Vec3& p = in.corners[i];
+    const Vec3& q = in.corners[(i + 1) % in.size];
+    float dp = sign * (p[axis] - position), dq = sign * (q[axis] - position);
+    if (dp >= 0) out.corners[out.size++] = p;
+    if ((dp < 0 && dq > 0) || (dp > 0 && dq < 0)) {
+      Vec3 crossing = p + (q - p) * (dp / (dp - dq));
+      crossing[axis] = position;  // exactly on the plane, whatever the rounding
+      out.corners[out.size++] = crossing;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+Bounds3 clippedBounds(const std::array<Vec3, 3>& triangle, const Bounds3& box) {
+  Polygon polygon;
+  for (const Vec3& p : triangle) polygon.corners[polygon.size++] = p;
+  for (int axis = 0; axis < 3 && polygon.size > 0; ++axis) {
+    polygon = clip(polygon, axis, box.lo[axis], 1);
+    if (polygon.size > 0) polygon = clip(polygon, axis, box.hi[axis], -1);
+  }
+  if (polygon.size == 0) return Bounds3();
+  Bounds3 bounds;
+  for (int i = 0; i < polygon.size; ++i) bounds.extend(polygon.corners[i]);
+  // The crossings are rounded, possibly to just inside the true triangle: a
+  // few units in the last place outwards keep the bounds conservative, and
+  // the box keeps them inside.
+  for (int axis = 0; axis < 3; ++axis) {
+    float margin = 16 * std::numeric_limits<float>::epsilon() *
+                   std::max(std::abs(bounds.lo[axis]), std::abs(bounds.hi[axis]));
+    bounds.lo[axis] -= margin;
+    bounds.hi[axis] += margin;
+  }
+  return Bounds3::intersection(bounds, box);
+}
+
+}  // namespace kdtrace

@@ -1,0 +1,113 @@
+// Every k-d tree variant returns exactly brute force's answers: the same
+// nearest triangle at the same t (bit for bit: the engine is built without
+// fused multiply-adds, so every path computes a test identically), the same
+// any-hit answers, on the teapot and on degenerate scenes, for rays from
+// outside, from inside, from split planes and with zero direction
+// components: 24 variants x 3 tests x 6 scenes x 3,000 rays, 1.3 million
+// queries of each kind.
+
+#include "accel/brute_force.h"
+#include "accel/kd/kd_accelerator.h"
+#include "accel/kd/kd_builder.h"
+#include "engine/test_scenes.h"
+#include "geometry/triangle_tests.h"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <sstream>
+
+namespace kdtrace::testing {
+namespace {
+
+std::vector<KdTreeOptions> allVariants() {
+  std::vector<KdTreeOptions> variants;
+  for (SplitMethod split : {SplitMethod::middle, SplitMethod::sah})
+    for (StraddlePolicy straddle : {StraddlePolicy::node, StraddlePolicy::both, StraddlePolicy::clip})
+      for (ChildBounds bounds : {ChildBounds::cell, ChildBounds::tight})
+        for (Traversal traversal : {Traversal::recursive, Traversal::ordered}) {
+          KdTreeOptions options;
+          options.split = split;
+          options.straddle = straddle;
+          options.bounds = bounds;
+          options.traversal = traversal;
+          options.leaf_size = split == SplitMethod::sah ? 1 : 16;
+          variants.push_back(options);
+        }
+  return variants;
+}
+
+std::string describe(const KdTreeOptions& o) {
+  return toString(o.split) + "/" + toString(o.straddle) + "/" + toString(o.bounds) + "/" + toString(o.traversal);
+}
+
+// Brute force's answers for a ray set, computed once per scene and test.
+struct Reference {
+  std::vector<bool> hit;
+  std::vector<Hit> nearest;
+  std::vector<float> shadow_t_max;  // an any-hit query per ray, ending here
+  std::vector<bool> occluded;
+};
+
+template <typename Test>
+Reference referenceAnswers(const TriangleSoup& soup, const std::vector<Ray>& rays) {
+  BruteForce brute(soup);
+  auto context = brute.makeContext<false>();
+  Reference r;
+  const float infinity = std::numeric_limits<float>::infinity();
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    Hit hit;
+    r.hit.push_back(brute.nearestHit<Test>(rays[i], infinity, hit, context));
+    r.nearest.push_back(hit);
+    // Half the any-hit queries end just before the nearest hit (must miss
+    // it), the others just after it or at infinity.
+    float t_max = r.hit.back() ? (i % 2 ? hit.t * 0.999f : hit.t * 1.001f) : (i % 2 ? 1.0f : infinity);
+    r.shadow_t_max.push_back(t_max);
+    r.occluded.push_back(brute.occluded<Test>(rays[i], t_max, context));
+  }
+  return r;
+}
+
+template <typename Test>
+void expectSameAnswers(const NamedScene& scene, const std::vector<Ray>& rays, const Reference& reference) {
+  for (const KdTreeOptions& options : allVariants()) {
+    KdAccelerator tree(scene.soup, buildKdTree(scene.soup, options));
+    auto context = tree.makeContext<false>();
+    int mismatches = 0;
+    for (std::size_t i = 0; i < rays.size() && mismatches < 5; ++i) {
+      Hit hit;
+      bool found = tree.nearestHit<Test>(rays[i], std::numeric_limits<float>::infinity(), hit, context);
+      bool occluded = tree.occluded<Test>(rays[i], reference.shadow_t_max[i], context);
+      bool same = found == reference.hit[i] && occluded == reference.occluded[i] &&
+                  (!found || (hit.triangle == reference.nearest[i].triangle && hit.t == reference.nearest[i].t));
+      if (!same) {
+        ++mismatches;
+        ADD_FAILURE() << scene.name << ", " << describe(options) << ", ray " << i << ": tree "
+                      << found << " triangle " << hit.triangle << " t " << hit.t << " occluded " << occluded
+                      << "; brute force " << reference.hit[i] << " triangle " << reference.nearest[i].triangle
+                      << " t " << reference.nearest[i].t << " occluded " << reference.occluded[i];
+      }
+    }
+  }
+}
+
+class KdEquivalence : public ::testing::TestWithParam<TriangleTestKind> {};
+
+TEST_P(KdEquivalence, EveryVariantAnswersAsBruteForce) {
+  static const std::vector<NamedScene> scenes = differentialScenes();
+  for (const NamedScene& scene : scenes) {
+    std::vector<Ray> rays = differentialRays(scene.soup, 3000, 7);
+    withTriangleTest(GetParam(), [&](auto test) {
+      using Test = decltype(test);
+      expectSameAnswers<Test>(scene, rays, referenceAnswers<Test>(scene.soup, rays));
+    });
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Tests, KdEquivalence,
+                         ::testing::Values(TriangleTestKind::plain, TriangleTestKind::optimized,
+                                           TriangleTestKind::watertight),
+                         [](const auto& info) { return std::string(name(info.param)); });
+
+}  // namespace
+}  // namespace kdtrace::testing

@@ -1,0 +1,113 @@
+#include "engine/test_scenes.h"
+
+#include "scene/teapot.h"
+
+#include <cmath>
+#include <limits>
+
+namespace kdtrace::testing {
+
+Vec3 randomPoint(std::mt19937& random, const Bounds3& box) {
+  Vec3 p;
+  for (int axis = 0; axis < 3; ++axis)
+    p[axis] = std::uniform_real_distribution<float>(box.lo[axis], box.hi[axis])(random);
+  return p;
+}
+
+Vec3 randomDirection(std::mt19937& random) {
+  std::normal_distribution<float> normal;
+  Vec3 d(normal(random), normal(random), normal(random));
+  return dot(d, d) > 0 ? normalize(d) : Vec3(1, 0, 0);
+}
+
+namespace {
+
+TriangleSoup randomSoup(std::mt19937& random, std::size_t count, const Bounds3& box, float size) {
+  TriangleSoup soup;
+  for (std::size_t i = 0; i < count; ++i) {
+    Vec3 a = randomPoint(random, box);
+    soup.corners.push_back({a, a + randomDirection(random) * size, a + randomDirection(random) * size});
+  }
+  return soup;
+}
+
+}  // namespace
+
+std::vector<NamedScene> differentialScenes() {
+  std::mt19937 random(42);
+  std::vector<NamedScene> scenes;
+  scenes.push_back({"teapot", TriangleSoup(makeTeapot(10))});
+  scenes.push_back({"random soup", randomSoup(random, 3000, Bounds3(Vec3(-10, -10, -10), Vec3(10, 10, 10)), 2)});
+
+  TriangleSoup flat;
+  for (int i = 0; i < 2000; ++i) {
+    Vec3 a = randomPoint(random, Bounds3(Vec3(-10, 0, -10), Vec3(10, 0, 10)));
+    Vec3 b = a + Vec3(std::uniform_real_distribution<float>(-1, 1)(random), 0, 0.5f);
+    Vec3 c = a + Vec3(0.3f, 0, std::uniform_real_distribution<float>(-1, 1)(random));
+    flat.corners.push_back({a, b, c});
+  }
+  scenes.push_back({"flat", flat});
+
+  TriangleSoup identical;
+  for (int i = 0; i < 500; ++i) identical.corners.push_back({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0.5f)});
+  for (int i = 0; i < 100; ++i) identical.corners.push_back({Vec3(2, 2, 2), Vec3(2, 2, 2), Vec3(2, 2, 2)});
+  scenes.push_back({"identical", identical});
+
+  scenes.push_back({"around 1e6", randomSoup(random, 2000, Bounds3(Vec3(1e6f, -1e6f, 1e6f), Vec3(1e6f + 2000, -1e6f + 2000, 1e6f + 2000)), 100)});
+
+  TriangleSoup degenerate = randomSoup(random, 1500, Bounds3(Vec3(-5, -5, -5), Vec3(5, 5, 5)), 1);
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  for (int i = 0; i < 200; ++i) {
+    Vec3 a = randomPoint(random, Bounds3(Vec3(-5, -5, -5), Vec3(5, 5, 5)));
+    degenerate.corners.push_back({a, a + Vec3(1, 1, 1), a + Vec3(2, 2, 2)});  // a line
+    degenerate.corners.push_back({a, a, a + Vec3(0, 1, 0)});                    // two equal corners
+    if (i % 10 == 0) degenerate.corners.push_back({a, Vec3(nan, 0, 0), a + Vec3(1, 0, 0)});
+    if (i % 10 == 5) degenerate.corners.push_back({a, Vec3(inf, 0, 0), a + Vec3(0, 0, 1)});
+  }
+  scenes.push_back({"degenerate", degenerate});
+  return scenes;
+}
+
+std::vector<Ray> differentialRays(const TriangleSoup& soup, std::size_t count, unsigned seed) {
+  std::mt19937 random(seed);
+  Bounds3 box;
+  for (std::size_t i = 0; i < soup.size(); ++i)
+    if (!soup.isNonFinite(i)) box.extend(soup.bounds(i));
+  const Vec3 margin = box.extent() * 0.5f + Vec3(1, 1, 1);
+  const Bounds3 around(box.lo - margin, box.hi + margin);
+  std::vector<Ray> rays;
+  for (std::size_t i = 0; i < count; ++i) {
+    Ray ray;
+    const Vec3 target = randomPoint(random, box);
+    switch (i % 4) {
+      case 0:  // from outside, aimed at a point of the box
+        ray.origin = randomPoint(random, around);
+        ray.direction = target - ray.origin;
+        break;
+      case 1:  // from inside
+        ray.origin = target;
+        ray.direction = randomDirection(random);
+        break;
+      case 2: {  // from a plane through a triangle corner, where splits lie
+        const auto& corners = soup.corners[random() % soup.size()];
+        ray.origin = randomPoint(random, around);
+        int axis = static_cast<int>(random() % 3);
+        ray.origin[axis] = corners[random() % 3][axis];
+        ray.direction = randomDirection(random);
+        if (random() % 2) ray.direction[axis] = 0;  // along that plane
+        break;
+      }
+      default: {  // zero components: axis-parallel rays and rays in axis planes
+        ray.origin = randomPoint(random, around);
+        ray.direction = target - ray.origin;
+        int zeros = 1 + static_cast<int>(random() % 2);
+        for (int k = 0; k < zeros; ++k) ray.direction[(i / 4 + k) % 3] = 0;
+        if (dot(ray.direction, ray.direction) == 0) ray.direction = Vec3(0, 0, 1);
+      }
+    }
+    rays.push_back(ray);
+  }
+  return rays;
+}
+
+}  // namespace kdtrace::testing
