@@ -8,6 +8,7 @@ add_executable(engine_tests
   engine/bpt_reader_test.cpp
   engine/committed_teapot_test.cpp
   engine/kd_equivalence_test.cpp
+  engine/kd_structure_test.cpp
   engine/teapot_test.cpp
   engine/test_scenes.cpp)
 target_link_libraries(engine_tests PRIVATE kdtrace_engine test_support GTest::gtest_main)

@@ -1,0 +1,117 @@
+// The k-d tree builders: every triangle that can be hit is stored where rays
+// will find it, and degenerate input keeps depth and memory bounded.
+
+#include "accel/kd/kd_builder.h"
+#include "engine/test_scenes.h"
+
+#include <gtest/gtest.h>
+
+#include <map>
+
+namespace kdtrace::testing {
+namespace {
+
+std::vector<KdTreeOptions> builderVariants() {
+  std::vector<KdTreeOptions> variants;
+  for (SplitMethod split : {SplitMethod::middle, SplitMethod::sah})
+    for (StraddlePolicy straddle : {StraddlePolicy::node, StraddlePolicy::both, StraddlePolicy::clip})
+      for (ChildBounds bounds : {ChildBounds::cell, ChildBounds::tight}) {
+        KdTreeOptions options;
+        options.split = split;
+        options.straddle = straddle;
+        options.bounds = bounds;
+        options.leaf_size = split == SplitMethod::sah ? 1 : 16;
+        variants.push_back(options);
+      }
+  return variants;
+}
+
+// How often each triangle is stored, and checks of the layout on the way.
+std::map<std::uint32_t, int> storedTriangles(const KdTree& tree) {
+  std::map<std::uint32_t, int> stored;
+  for (std::size_t n = 0; n < tree.nodes.size(); ++n) {
+    const KdNode& node = tree.nodes[n];
+    for (std::uint32_t i = node.first; i < node.first + node.count; ++i) ++stored[tree.triangle_indices.at(i)];
+    if (node.isLeaf()) continue;
+    EXPECT_LT(n + 1, tree.nodes.size());
+    EXPECT_LT(node.aboveChild(), tree.nodes.size());
+    EXPECT_GT(node.aboveChild(), n + 1);
+    // Children lie within their parent.
+    for (std::uint32_t child : {std::uint32_t(n + 1), node.aboveChild()}) {
+      const Bounds3& b = tree.boxes[child];
+      if (b.isEmpty()) continue;
+      for (int axis = 0; axis < 3; ++axis) {
+        EXPECT_GE(b.lo[axis], tree.boxes[n].lo[axis]);
+        EXPECT_LE(b.hi[axis], tree.boxes[n].hi[axis]);
+      }
+    }
+  }
+  return stored;
+}
+
+TEST(KdStructure, EveryHittableTriangleIsStoredAndDegenerateInputStaysBounded) {
+  for (const NamedScene& scene : differentialScenes()) {
+    for (const KdTreeOptions& options : builderVariants()) {
+      SCOPED_TRACE(scene.name + ", " + toString(options.split) + "/" + toString(options.straddle) + "/" +
+                   toString(options.bounds));
+      KdTree tree = buildKdTree(scene.soup, options);
+      std::map<std::uint32_t, int> stored = storedTriangles(tree);
+      for (std::uint32_t i = 0; i < scene.soup.size(); ++i) {
+        if (scene.soup.isNonFinite(i)) {
+          EXPECT_EQ(stored.count(i), 0u) << "a non-finite triangle is in the tree";
+          continue;
+        }
+        // Clipping may drop a zero-area triangle that lies along a cell edge only.
+        Vec3 normal = cross(scene.soup.corners[i][1] - scene.soup.corners[i][0],
+                            scene.soup.corners[i][2] - scene.soup.corners[i][0]);
+        bool zero_area = dot(normal, normal) == 0;
+        if (!zero_area) EXPECT_GE(stored[i], 1) << "triangle " << i << " is lost";
+        if (options.straddle == StraddlePolicy::node) EXPECT_EQ(stored[i], 1) << "triangle " << i;
+      }
+      EXPECT_LE(tree.triangle_indices.size(), std::max<std::size_t>(16 * scene.soup.size(), 1u << 20) + 1024);
+      EXPECT_LT(tree.max_depth, 200u);
+    }
+  }
+}
+
+TEST(KdStructure, ClassicMatchesTheAssignmentsLeafBound) {
+  // Straddle=node with the middle split: leaves hold fewer than 16.
+  NamedScene teapot = differentialScenes().front();
+  KdTree tree = buildKdTree(teapot.soup, classicOptions());
+  std::size_t leaves = 0;
+  for (const KdNode& node : tree.nodes)
+    if (node.isLeaf() && node.count > 0) {
+      ++leaves;
+      EXPECT_LT(node.count, 16u);
+    }
+  EXPECT_GT(leaves, 150u);
+}
+
+TEST(KdStructure, EmptySceneGivesAnEmptyLeaf) {
+  TriangleSoup empty;
+  for (const KdTreeOptions& options : builderVariants()) {
+    KdTree tree = buildKdTree(empty, options);
+    ASSERT_EQ(tree.nodes.size(), 1u);
+    EXPECT_TRUE(tree.nodes[0].isLeaf());
+    EXPECT_EQ(tree.nodes[0].count, 0u);
+  }
+}
+
+TEST(KdStructure, SahSeparatesTwoDistantClusters) {
+  // A tree that pays for empty space puts the first split between them.
+  TriangleSoup soup;
+  for (int i = 0; i < 50; ++i) {
+    float x = float(i % 5) * 0.1f, y = float(i / 5) * 0.1f;
+    soup.corners.push_back({Vec3(x, y, 0), Vec3(x + 0.1f, y, 0), Vec3(x, y + 0.1f, 0.05f)});
+    soup.corners.push_back({Vec3(x + 100, y, 0), Vec3(x + 100.1f, y, 0), Vec3(x + 100, y + 0.1f, 0.05f)});
+  }
+  KdTreeOptions options = fastOptions();
+  KdTree tree = buildKdTree(soup, options);
+  ASSERT_FALSE(tree.nodes[0].isLeaf());
+  EXPECT_EQ(tree.nodes[0].axis(), 0);
+  EXPECT_GT(tree.nodes[0].split, 0.4f);
+  EXPECT_LT(tree.nodes[0].split, 100.0f);
+}
+
+}  // namespace
+}  // namespace kdtrace::testing
