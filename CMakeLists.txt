@@ -9,9 +9,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
-# Without fused multiply-adds every path computes a ray's arithmetic the
-# same way, so that accelerators agree with brute force to the bit.
-set(CMAKE_CXX_FLAGS_RELEASE "-O3 -march=native -ffp-contract=off")
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -march=native")
 
 include(cmake/Dependencies.cmake)
 
@@ -52,6 +50,10 @@ target_include_directories(kdtrace_engine PUBLIC src)
 target_include_directories(kdtrace_engine SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 target_link_libraries(kdtrace_engine PRIVATE assimp::assimp ZLIB::ZLIB)
 target_compile_options(kdtrace_engine PRIVATE -Wall -Wextra -pedantic)
+# Without fused multiply-adds every path computes a ray's arithmetic the
+# same way, so that accelerators agree with brute force to the bit. PUBLIC:
+# the header-only traversals compile into whatever uses them.
+target_compile_options(kdtrace_engine PUBLIC -ffp-contract=off)
 
 add_executable(kdtrace
   src/cli/accelerator_options.cpp

@@ -29,7 +29,8 @@ endfunction()
 add_unfused_variant(classic_bruteforce_unfused OPTIMIZED_INTERSECTS)
 add_unfused_variant(classic_kdtree_unfused OPTIMIZED_INTERSECTS USE_KDTREE)
 
-# The tree and the statistics as a library, for the unit tests.
+# The tree and the statistics as a library, for the unit tests. Unfused like
+# the tests that compare it with their own brute-force loop.
 add_library(classic_tree STATIC kdtree.cc statistics.cc)
 set_target_properties(classic_tree PROPERTIES CXX_STANDARD 11 CXX_EXTENSIONS OFF)
-target_compile_options(classic_tree PRIVATE ${CLASSIC_FLAGS})
+target_compile_options(classic_tree PRIVATE ${CLASSIC_FLAGS} -ffp-contract=off)

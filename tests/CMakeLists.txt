@@ -9,12 +9,17 @@ add_executable(engine_tests
   engine/committed_teapot_test.cpp
   engine/kd_equivalence_test.cpp
   engine/kd_structure_test.cpp
+  engine/kdtrace_command_test.cpp
+  engine/render_test.cpp
+  engine/scene_loader_test.cpp
   engine/teapot_test.cpp
   engine/test_scenes.cpp)
-target_link_libraries(engine_tests PRIVATE kdtrace_engine test_support GTest::gtest_main)
+target_link_libraries(engine_tests PRIVATE kdtrace_engine test_support ZLIB::ZLIB GTest::gtest_main)
+target_link_libraries(engine_tests PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(engine_tests PRIVATE
-  KDTRACE_SOURCE_DIR="${CMAKE_SOURCE_DIR}" KDTRACE_BINARY="$<TARGET_FILE:kdtrace>")
-add_dependencies(engine_tests kdtrace)
+  KDTRACE_SOURCE_DIR="${CMAKE_SOURCE_DIR}" KDTRACE_BINARY="$<TARGET_FILE:kdtrace>"
+  CLASSIC_BINARY_DIR="${CMAKE_BINARY_DIR}/classic")
+add_dependencies(engine_tests kdtrace classic_bruteforce_unfused classic_kdtree_unfused)
 gtest_discover_tests(engine_tests)
 
 # The classic program's tree, box and triangle tests (the tree built C++11).

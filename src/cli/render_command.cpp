@@ -56,6 +56,8 @@ double median(std::vector<double> values) {
 }
 
 void run(const RenderArguments& a) {
+  checkImagePath(a.output);
+  if (!a.heatmap.empty()) checkImagePath(a.heatmap[1]);
   const bool builtin = a.scene.empty();
   Mesh mesh = builtin ? makeTeapot(a.tessellation) : loadMesh(a.scene);
   const std::string camera_kind = a.camera.empty() ? (builtin ? "course" : "auto") : a.camera;

@@ -31,6 +31,8 @@ bool writePpm(const Image& image, const std::string& path) {
 
 }  // namespace
 
+void checkImagePath(const std::string& path) { formatOf(path); }
+
 void Image::set(int x, int y, const Vec3& colour) {
   auto byte = [](float c) { return static_cast<std::uint8_t>(std::clamp(c, 0.0f, 1.0f) * 255 + 0.5f); };
   setBytes(x, y, byte(colour.x), byte(colour.y), byte(colour.z));

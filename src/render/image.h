@@ -28,6 +28,9 @@ private:
   std::vector<std::uint8_t> rgb_;
 };
 
+// Throws std::runtime_error unless the path ends in .png, .ppm or .bmp.
+void checkImagePath(const std::string& path);
+
 // Writes the image as PNG, PPM (binary) or BMP, chosen by the path's
 // extension, through a temporary file so that a failure never leaves a
 // half-written file; throws std::runtime_error naming the path.

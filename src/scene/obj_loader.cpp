@@ -64,8 +64,8 @@ private:
     if (text.empty() || *end != '\0' || errno != 0) fail(std::string("malformed ") + what + " index '" + text + "'");
     long resolved = index < 0 ? count + index : index - 1;
     if (index == 0 || resolved < 0 || resolved >= count)
-      fail(std::string(what) + " index " + std::to_string(index) + " is out of range (1.." +
-           std::to_string(count) + ")");
+      fail(std::string(what) + " index " + std::to_string(index) + " is out of range " +
+           (count > 0 ? "(1.." + std::to_string(count) + ")" : "(none defined so far)"));
   }
 
   void checkFace(std::istringstream& fields) {

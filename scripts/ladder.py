@@ -1,0 +1,108 @@
+#!/usr/bin/env python3
+"""The ladder: the course scene (the built-in teapot, 256 x 256, course camera)
+traced by brute force, by the assignment's tree, and by the tree with each of
+the assignment's remarks switched on in turn, up to the fastest preset.
+
+Runs build/kdtrace for each step, prints a Markdown table and, with --readme,
+writes it into README.md between the ladder markers.
+
+    scripts/ladder.py [--readme] [--repeat N]
+"""
+
+import argparse
+import json
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+KDTRACE = os.path.join(ROOT, "build", "kdtrace")
+BEGIN, END = "<!-- ladder:begin -->", "<!-- ladder:end -->"
+
+# Each step adds one option to the one before (kd starts as the classic tree).
+STEPS = [
+    ("brute force", ["--accel", "brute"]),
+    ("classic (assignment)", ["--accel", "classic"]),
+    ("+ ordered traversal", ["--accel", "kd", "--traversal", "ordered"]),
+    ("+ tight bounds", ["--accel", "kd", "--traversal", "ordered", "--bounds", "tight"]),
+    ("+ both children, mailbox", ["--accel", "kd", "--traversal", "ordered", "--bounds", "tight",
+                                  "--straddle", "both"]),
+    ("+ clipping (perfect splits)", ["--accel", "kd", "--traversal", "ordered", "--bounds", "tight",
+                                     "--straddle", "clip"]),
+    ("+ SAH (leaf size 1)", ["--accel", "kd", "--traversal", "ordered", "--bounds", "tight",
+                             "--straddle", "clip", "--split", "sah", "--leaf-size", "1"]),
+    ("fast", ["--accel", "fast"]),
+]
+
+
+def cpu_name():
+    with open("/proc/cpuinfo") as cpuinfo:
+        for line in cpuinfo:
+            if line.startswith("model name"):
+                return "%s, %d cores" % (line.split(":", 1)[1].strip(), os.cpu_count())
+    return "unknown CPU"
+
+
+def measure(arguments, repeat, directory):
+    stats = os.path.join(directory, "stats.json")
+    command = [KDTRACE, "render", "--repeat", str(repeat), "--stats-json", stats,
+               "-o", os.path.join(directory, "image.png")] + arguments
+    result = subprocess.run(command, capture_output=True, text=True)
+    if result.returncode != 0:
+        sys.exit("ladder.py: %s failed:\n%s" % (" ".join(command), result.stderr))
+    with open(stats) as f:
+        return json.load(f)
+
+
+def table(rows):
+    brute_ms = rows[0][1]["trace_seconds"] * 1000
+    lines = ["| step | intersection tests | tests per ray | steps per ray | build ms | trace ms | speed-up |",
+             "|---|---:|---:|---:|---:|---:|---:|"]
+    for name, s in rows:
+        rays = s["primary_rays"] + s["shadow_rays"]
+        trace_ms = s["trace_seconds"] * 1000
+        lines.append("| %s | %s | %.2f | %.2f | %.1f | %.1f | %.0fx |" % (
+            name, "{:,}".format(s["intersection_tests"]), s["intersection_tests"] / rays,
+            s["traversal_steps"] / rays, s["build_seconds"] * 1000, trace_ms, brute_ms / trace_ms))
+    hits = rows[-1][1]["hits"] + rows[-1][1]["occluded"]
+    lines += ["", "Tests per ray count primary and shadow rays together; fast needs %.2f tests per hit or "
+              "occluded shadow ray (%s tests for %s)." % (
+                  rows[-1][1]["intersection_tests"] / hits, "{:,}".format(rows[-1][1]["intersection_tests"]),
+                  "{:,}".format(hits))]
+    return "\n".join(lines)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--readme", action="store_true", help="write the table into README.md")
+    parser.add_argument("--repeat", type=int, default=15,
+                        help="timed traces per step, the median reported (brute force: 3)")
+    arguments = parser.parse_args()
+    if not os.access(KDTRACE, os.X_OK):
+        sys.exit("ladder.py: build/kdtrace is missing: run scripts/setup first")
+    with tempfile.TemporaryDirectory() as directory:
+        rows = []
+        for name, options in STEPS:
+            repeat = 3 if "brute" in options else arguments.repeat
+            rows.append((name, measure(options, repeat, directory)))
+            print("measured: " + name, file=sys.stderr)
+    text = ("Measured on %s, one thread; trace times are medians of %d runs (brute force: 3).\n\n%s"
+            % (cpu_name(), arguments.repeat, table(rows)))
+    print(text)
+    if arguments.readme:
+        readme_path = os.path.join(ROOT, "README.md")
+        with open(readme_path) as f:
+            readme = f.read()
+        if BEGIN not in readme or END not in readme:
+            sys.exit("ladder.py: README.md lacks the ladder markers")
+        readme = re.sub(re.escape(BEGIN) + ".*?" + re.escape(END),
+                        lambda _: BEGIN + "\n" + text + "\n" + END, readme, flags=re.S)
+        with open(readme_path + ".part", "w") as f:
+            f.write(readme)
+        os.replace(readme_path + ".part", readme_path)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,138 @@
+// The kdtrace command as a user runs it.
+
+#include "support/run_command.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <regex>
+
+namespace kdtrace {
+namespace {
+
+using test_support::CommandResult;
+using test_support::readFile;
+using test_support::runCommand;
+
+const std::string kKdtrace = KDTRACE_BINARY;
+
+class KdtraceCommand : public ::testing::Test {
+protected:
+  std::string directory = test_support::makeTemporaryDirectory();
+  CommandResult run(const std::string& arguments) { return runCommand(kKdtrace + " " + arguments, directory); }
+  nlohmann::json json(const std::string& name) { return nlohmann::json::parse(readFile(directory + "/" + name)); }
+};
+
+TEST_F(KdtraceCommand, RendersTheBuiltInTeapotByDefault) {
+  CommandResult result = run("render");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_EQ(readFile(directory + "/kdtrace.png").substr(1, 3), "PNG");
+  for (const char* row : {"built-in teapot, N = 10", "6,320", "256 x 256, course camera", "primary rays         65,536",
+                          "hits", "occluded", "intersection tests", "traversal steps", "trace time", "build time"})
+    EXPECT_NE(result.err.find(row), std::string::npos) << row << "\n" << result.err;
+}
+
+TEST_F(KdtraceCommand, WritesEveryFigureAsJson) {
+  CommandResult result = run("render --accel kd --split sah --straddle both --bounds tight --traversal ordered "
+                             "--leaf-size 2 --max-depth 30 --intersection-cost 5 --empty-bonus 0.3 "
+                             "--width 64 --height 48 --stats-json s.json --repeat 3");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  nlohmann::json s = json("s.json");
+  for (const char* key : {"triangles", "primary_rays", "shadow_rays", "hits", "occluded", "intersection_tests",
+                          "intersections_found", "traversal_steps", "leaves_visited", "build_seconds",
+                          "trace_seconds", "nodes", "leaves", "max_depth", "tree_bytes", "accelerator"})
+    EXPECT_TRUE(s.contains(key)) << key;
+  EXPECT_EQ(s["primary_rays"], 64 * 48);
+  EXPECT_EQ(s["repeats"], 3);
+  const nlohmann::json& a = s["accelerator"];
+  EXPECT_EQ(a["split"], "sah");
+  EXPECT_EQ(a["straddle"], "both");
+  EXPECT_EQ(a["bounds"], "tight");
+  EXPECT_EQ(a["traversal"], "ordered");
+  EXPECT_EQ(a["leaf_size"], 2);
+  EXPECT_EQ(a["max_depth"], 30);
+  EXPECT_FLOAT_EQ(a["intersection_cost"].get<float>(), 5.0f);
+  EXPECT_FLOAT_EQ(a["empty_bonus"].get<float>(), 0.3f);
+  EXPECT_LE(s["max_depth"].get<int>(), 30);
+}
+
+// The engine's classic tree does exactly the classic program's work for the
+// primary rays: the classic program (built without fused multiply-adds, as
+// the engine is) gives primary tests = its k-d tree build's tests minus the
+// shadow rays' tests, which its brute-force build counts the same.
+TEST_F(KdtraceCommand, ClassicPresetCountsTheClassicProgramsPrimaryTests) {
+  const std::string teapot = KDTRACE_SOURCE_DIR "/classic/teapot.obj";
+  auto classic_tests = [&](const std::string& variant) {
+    CommandResult r = runCommand(std::string(CLASSIC_BINARY_DIR) + "/classic_" + variant + " --no_ppm --file " + teapot, directory);
+    std::smatch m;
+    EXPECT_TRUE(std::regex_search(r.err, m, std::regex("intersection tests: ([0-9]+)"))) << r.err;
+    return std::stoull(m[1]);
+  };
+  unsigned long long shadow = classic_tests("bruteforce_unfused") - 65536ull * 6320;
+  unsigned long long primary = classic_tests("kdtree_unfused") - shadow;
+  CommandResult result = run("render " + teapot + " --camera course --accel classic --stats-json s.json");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_EQ(json("s.json")["primary_intersection_tests"].get<unsigned long long>(), primary);
+}
+
+TEST_F(KdtraceCommand, WritesHeatmapsWithTheirScale) {
+  CommandResult result = run("render --width 50 --height 40 --heatmap steps heat.png -o image.ppm");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  std::string png = readFile(directory + "/heat.png");
+  ASSERT_GT(png.size(), 24u);
+  auto word = [&](std::size_t at) {
+    return (unsigned(std::uint8_t(png[at])) << 24) | (unsigned(std::uint8_t(png[at + 1])) << 16) |
+           (unsigned(std::uint8_t(png[at + 2])) << 8) | unsigned(std::uint8_t(png[at + 3]));
+  };
+  EXPECT_EQ(word(16), 50u);       // PNG width
+  EXPECT_EQ(word(20), 40u + 14);  // PNG height: the render and the scale
+  EXPECT_EQ(readFile(directory + "/image.ppm").substr(0, 9), "P6\n50 40\n");
+}
+
+TEST_F(KdtraceCommand, WritesBmp) {
+  ASSERT_EQ(run("render --width 8 --height 8 -o image.bmp").exit_code, 0);
+  EXPECT_EQ(readFile(directory + "/image.bmp").substr(0, 2), "BM");
+}
+
+TEST_F(KdtraceCommand, RendersFilesWithTheAutomaticCamera) {
+  std::ofstream(directory + "/tri.obj") << "v -1 -1 0\nv 1 -1 0\nv 0 1 0\nf 1 2 3\n";
+  CommandResult result = run("render tri.obj --width 32 --height 32 --stats-json s.json --accel brute");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  nlohmann::json s = json("s.json");
+  EXPECT_EQ(s["camera"], "auto");
+  EXPECT_GT(s["hits"].get<int>(), 32 * 32 / 8);  // the triangle fills a good part of the frame
+}
+
+TEST_F(KdtraceCommand, BadInputFailsWithOneLineAndNoImage) {
+  std::ofstream(directory + "/bad.obj") << "v 0 0 0\nv 1 0 0\nf 1 2 3\n";
+  const std::pair<std::string, std::string> cases[] = {
+      {"render bad.obj", "kdtrace: bad.obj:3: vertex index 3 is out of range (1..2)\n"},
+      {"render missing.ply", "kdtrace: missing.ply: cannot open the file\n"},
+      {"render -o image.gif", "kdtrace: image.gif: unknown image format (expected .png, .ppm or .bmp)\n"},
+  };
+  for (const auto& [arguments, message] : cases) {
+    CommandResult result = run(arguments);
+    EXPECT_EQ(result.exit_code, 1) << arguments;
+    EXPECT_EQ(result.err, message);
+    EXPECT_FALSE(test_support::fileExists(directory + "/kdtrace.png"));
+  }
+  for (const char* arguments : {"render --width 0", "render --accel bvh", "render --split median", "render --heatmap x y.png",
+                                "render --repeat -1", "frobnicate"}) {
+    CommandResult result = run(arguments);
+    EXPECT_NE(result.exit_code, 0) << arguments;
+    EXPECT_FALSE(test_support::fileExists(directory + "/kdtrace.png")) << arguments;
+  }
+}
+
+TEST_F(KdtraceCommand, HelpDocumentsEveryOption) {
+  CommandResult result = run("render --help");
+  EXPECT_EQ(result.exit_code, 0);
+  for (const char* option : {"--width", "--height", "--accel", "--split", "--straddle", "--bounds", "--traversal",
+                             "--leaf-size", "--max-depth", "--traversal-cost", "--intersection-cost", "--empty-bonus",
+                             "--camera", "--test", "--out", "--stats-json", "--repeat", "--heatmap", "--tess"})
+    EXPECT_NE(result.out.find(option), std::string::npos) << option;
+}
+
+}  // namespace
+}  // namespace kdtrace

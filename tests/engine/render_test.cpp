@@ -1,0 +1,115 @@
+// Rendering: every accelerator gives the same image as brute force on the
+// course scene, and the watertight test closes the gaps of shared edges.
+
+#include "accel/accelerator.h"
+#include "engine/test_scenes.h"
+#include "render/renderer.h"
+#include "scene/teapot.h"
+
+#include <gtest/gtest.h>
+
+namespace kdtrace::testing {
+namespace {
+
+std::vector<AcceleratorChoice> ladder() {
+  std::vector<AcceleratorChoice> choices;
+  auto add = [&](const std::string& name, KdTreeOptions options) { choices.push_back({name, options}); };
+  KdTreeOptions o = classicOptions();
+  add("classic", o);
+  o.traversal = Traversal::ordered;
+  add("+ ordered", o);
+  o.bounds = ChildBounds::tight;
+  add("+ tight", o);
+  o.straddle = StraddlePolicy::both;
+  add("+ both", o);
+  o.straddle = StraddlePolicy::clip;
+  add("+ clip", o);
+  o.split = SplitMethod::sah;
+  o.leaf_size = 1;
+  add("+ sah", o);
+  add("fast", fastOptions());
+  return choices;
+}
+
+TEST(Render, EveryAcceleratorGivesBruteForcesImageOnTheCourseScene) {
+  const Mesh mesh = makeTeapot();
+  const TriangleSoup soup(mesh);
+  const Camera camera = Camera::course(256, 256);
+  RenderSettings settings;
+  settings.counting = false;
+  for (TriangleTestKind test : {TriangleTestKind::optimized, TriangleTestKind::watertight}) {
+    settings.test = test;
+    RenderResult brute = render(mesh, BruteForce(soup), camera, CourseLighting(), settings);
+    for (const AcceleratorChoice& choice : ladder()) {
+      RenderResult other = render(mesh, makeAccelerator(soup, choice), camera, CourseLighting(), settings);
+      EXPECT_TRUE(other.image.rgb() == brute.image.rgb()) << choice.name << ", " << name(test);
+    }
+  }
+}
+
+TEST(Render, CountsRaysHitsAndShadows) {
+  const Mesh mesh = makeTeapot();
+  const TriangleSoup soup(mesh);
+  RenderSettings settings;
+  RenderResult result = render(mesh, makeAccelerator(soup, AcceleratorChoice()), Camera::course(256, 256),
+                               CourseLighting(), settings);
+  const RenderStatistics& s = result.statistics;
+  EXPECT_EQ(s.primary_rays, 65536u);
+  EXPECT_EQ(s.shadow_rays, s.hits);
+  // The course's teapot: 17,367 hits, 977 occluded; the project's is a few
+  // rays different at the silhouette.
+  EXPECT_NEAR(double(s.hits), 17367, 10);
+  EXPECT_NEAR(double(s.occluded), 977, 10);
+  EXPECT_GT(s.primary.intersection_tests, s.hits);
+  EXPECT_GT(s.primary.traversal_steps, s.primary_rays);
+}
+
+TEST(Render, UncountedRenderCountsNothing) {
+  const Mesh mesh = makeTeapot(4);
+  const TriangleSoup soup(mesh);
+  RenderSettings settings;
+  settings.counting = false;
+  settings.width = settings.height = 32;
+  RenderResult result = render(mesh, makeAccelerator(soup, AcceleratorChoice()), Camera::course(32, 32),
+                               CourseLighting(), settings);
+  EXPECT_EQ(result.statistics.total().intersection_tests, 0u);
+  EXPECT_GT(result.statistics.hits, 0u);
+}
+
+// A closed mesh, a grid of triangles over the six faces of a cube: rays
+// from inside aimed exactly at grid vertices and edges. The watertight test
+// finds a hit for every one; that is what it is for.
+TEST(Render, WatertightTestLetsNoRayThroughAClosedMesh) {
+  TriangleSoup cube;
+  const int n = 7;
+  for (int axis = 0; axis < 3; ++axis)
+    for (float side : {-1.0f, 1.0f})
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+          auto corner = [&](int a, int b) {
+            Vec3 p;
+            p[axis] = side;
+            p[(axis + 1) % 3] = -1 + 2.0f * a / n;
+            p[(axis + 2) % 3] = -1 + 2.0f * b / n;
+            return p;
+          };
+          cube.corners.push_back({corner(i, j), corner(i + 1, j), corner(i + 1, j + 1)});
+          cube.corners.push_back({corner(i, j), corner(i + 1, j + 1), corner(i, j + 1)});
+        }
+  KdAccelerator tree(cube, buildKdTree(cube, fastOptions()));
+  auto context = tree.makeContext<false>();
+  std::mt19937 random(5);
+  int misses = 0, rays = 0;
+  for (const auto& triangle : cube.corners) {
+    for (const Vec3& target : {triangle[0], (triangle[0] + triangle[1]) * 0.5f, (triangle[1] + triangle[2]) * 0.5f}) {
+      Vec3 origin = randomPoint(random, Bounds3(Vec3(-0.9f, -0.9f, -0.9f), Vec3(0.9f, 0.9f, 0.9f)));
+      Hit hit;
+      ++rays;
+      misses += !tree.nearestHit<WatertightTest>({origin, target - origin}, 10.0f, hit, context);
+    }
+  }
+  EXPECT_EQ(misses, 0) << "of " << rays << " rays";
+}
+
+}  // namespace
+}  // namespace kdtrace::testing
