@@ -6,7 +6,8 @@
 
 namespace kdtrace {
 
-ProgressBar::ProgressBar() : terminal_(isatty(STDERR_FILENO) == 1), start_(std::chrono::steady_clock::now()) {}
+ProgressBar::ProgressBar(std::string label)
+    : label_(std::move(label)), terminal_(isatty(STDERR_FILENO) == 1), start_(std::chrono::steady_clock::now()) {}
 
 ProgressBar::~ProgressBar() {
   if (shown_) std::fputs("\n", stderr);
@@ -24,7 +25,8 @@ void ProgressBar::update(double fraction) {
   constexpr int kWidth = 40;
   int filled = static_cast<int>(fraction * kWidth);
   std::string bar = std::string(filled, '#') + std::string(kWidth - filled, '.');
-  std::fprintf(stderr, "\rtracing [%s] %3d%%  %.1f s", bar.c_str(), static_cast<int>(fraction * 100), elapsed);
+  std::fprintf(stderr, "\r%s [%s] %3d%%  %.1f s", label_.c_str(), bar.c_str(), static_cast<int>(fraction * 100),
+               elapsed);
   std::fflush(stderr);
 }
 

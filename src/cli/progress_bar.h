@@ -4,12 +4,13 @@
 
 #include <chrono>
 #include <functional>
+#include <string>
 
 namespace kdtrace {
 
 class ProgressBar {
 public:
-  ProgressBar();
+  explicit ProgressBar(std::string label);
   ~ProgressBar();  // ends the bar's line if it was shown
 
   // The callback for RenderSettings::progress; empty when not a terminal.
@@ -18,6 +19,7 @@ public:
 private:
   void update(double fraction);
 
+  std::string label_;
   bool terminal_;
   bool shown_ = false;
   std::chrono::steady_clock::time_point start_;

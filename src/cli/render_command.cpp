@@ -91,15 +91,19 @@ void run(const RenderArguments& a) {
   if (!a.heatmap.empty()) settings.heatmap = a.heatmap[0] == "tests" ? Heatmap::tests : Heatmap::steps;
   RenderResult counted;
   {
-    ProgressBar progress;
+    ProgressBar progress("counting");
     settings.progress = progress.callback();
     counted = render(mesh, accelerator, camera, lighting, settings);
   }
   settings.counting = false;
   settings.heatmap = Heatmap::none;
-  settings.progress = nullptr;
   std::vector<double> times;
-  for (int i = 0; i < a.repeats; ++i) times.push_back(render(mesh, accelerator, camera, lighting, settings).statistics.trace_seconds);
+  for (int i = 0; i < a.repeats; ++i) {
+    // Once a column: far too rare to show in the time.
+    ProgressBar progress("timing " + std::to_string(i + 1) + "/" + std::to_string(a.repeats));
+    settings.progress = progress.callback();
+    times.push_back(render(mesh, accelerator, camera, lighting, settings).statistics.trace_seconds);
+  }
 
   report.statistics = counted.statistics;
   report.statistics.trace_seconds = median(times);

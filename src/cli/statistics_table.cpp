@@ -1,10 +1,14 @@
 #include "cli/statistics_table.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 namespace kdtrace {
 namespace {
+
+// A float option as the user wrote it (0.2, not 0.20000000298023224).
+double decimal(float value) { return std::round(double(value) * 1e6) / 1e6; }
 
 nlohmann::ordered_json configuration(const AcceleratorChoice& choice) {
   nlohmann::ordered_json c;
@@ -17,9 +21,9 @@ nlohmann::ordered_json configuration(const AcceleratorChoice& choice) {
   c["traversal"] = toString(kd.traversal);
   c["leaf_size"] = kd.leaf_size;
   c["max_depth"] = kd.max_depth;
-  c["traversal_cost"] = kd.traversal_cost;
-  c["intersection_cost"] = kd.intersection_cost;
-  c["empty_bonus"] = kd.empty_bonus;
+  c["traversal_cost"] = decimal(kd.traversal_cost);
+  c["intersection_cost"] = decimal(kd.intersection_cost);
+  c["empty_bonus"] = decimal(kd.empty_bonus);
   return c;
 }
 

@@ -36,12 +36,15 @@ inline bool insideEdges(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3&
   return !(dot(normal, opposite_b) < 0);
 }
 
-}  // namespace course_test
-
-struct PlainTest {
+// Both tests need nothing prepared per ray but the ray itself.
+struct RayAsPrepared {
   using Prepared = Ray;
   static Prepared prepare(const Ray& ray) { return ray; }
+};
 
+}  // namespace course_test
+
+struct PlainTest : course_test::RayAsPrepared {
   static bool intersect(const Ray& ray, const Vec3& a, const Vec3& b, const Vec3& c, float t_max,
                         Hit& hit) {
     Vec3 normal = cross(b - a, c - a), opposite_a, opposite_b;
@@ -58,10 +61,7 @@ struct PlainTest {
   }
 };
 
-struct OptimizedTest {
-  using Prepared = Ray;
-  static Prepared prepare(const Ray& ray) { return ray; }
-
+struct OptimizedTest : course_test::RayAsPrepared {
   static bool intersect(const Ray& ray, const Vec3& a, const Vec3& b, const Vec3& c, float t_max,
                         Hit& hit) {
     Vec3 normal = cross(b - a, c - a), opposite_a, opposite_b;

@@ -20,27 +20,6 @@
 namespace kdtrace::testing {
 namespace {
 
-std::vector<KdTreeOptions> allVariants() {
-  std::vector<KdTreeOptions> variants;
-  for (SplitMethod split : {SplitMethod::middle, SplitMethod::sah})
-    for (StraddlePolicy straddle : {StraddlePolicy::node, StraddlePolicy::both, StraddlePolicy::clip})
-      for (ChildBounds bounds : {ChildBounds::cell, ChildBounds::tight})
-        for (Traversal traversal : {Traversal::recursive, Traversal::ordered}) {
-          KdTreeOptions options;
-          options.split = split;
-          options.straddle = straddle;
-          options.bounds = bounds;
-          options.traversal = traversal;
-          options.leaf_size = split == SplitMethod::sah ? 1 : 16;
-          variants.push_back(options);
-        }
-  return variants;
-}
-
-std::string describe(const KdTreeOptions& o) {
-  return toString(o.split) + "/" + toString(o.straddle) + "/" + toString(o.bounds) + "/" + toString(o.traversal);
-}
-
 // Brute force's answers for a ray set, computed once per scene and test.
 struct Reference {
   std::vector<bool> hit;
@@ -70,7 +49,7 @@ Reference referenceAnswers(const TriangleSoup& soup, const std::vector<Ray>& ray
 
 template <typename Test>
 void expectSameAnswers(const NamedScene& scene, const std::vector<Ray>& rays, const Reference& reference) {
-  for (const KdTreeOptions& options : allVariants()) {
+  for (const KdTreeOptions& options : allKdVariants()) {
     KdAccelerator tree(scene.soup, buildKdTree(scene.soup, options));
     auto context = tree.makeContext<false>();
     int mismatches = 0;

@@ -11,18 +11,11 @@
 namespace kdtrace::testing {
 namespace {
 
+// The builders' variants: the traversal does not change a tree.
 std::vector<KdTreeOptions> builderVariants() {
   std::vector<KdTreeOptions> variants;
-  for (SplitMethod split : {SplitMethod::middle, SplitMethod::sah})
-    for (StraddlePolicy straddle : {StraddlePolicy::node, StraddlePolicy::both, StraddlePolicy::clip})
-      for (ChildBounds bounds : {ChildBounds::cell, ChildBounds::tight}) {
-        KdTreeOptions options;
-        options.split = split;
-        options.straddle = straddle;
-        options.bounds = bounds;
-        options.leaf_size = split == SplitMethod::sah ? 1 : 16;
-        variants.push_back(options);
-      }
+  for (const KdTreeOptions& options : allKdVariants())
+    if (options.traversal == Traversal::recursive) variants.push_back(options);
   return variants;
 }
 
@@ -52,8 +45,7 @@ std::map<std::uint32_t, int> storedTriangles(const KdTree& tree) {
 TEST(KdStructure, EveryHittableTriangleIsStoredAndDegenerateInputStaysBounded) {
   for (const NamedScene& scene : differentialScenes()) {
     for (const KdTreeOptions& options : builderVariants()) {
-      SCOPED_TRACE(scene.name + ", " + toString(options.split) + "/" + toString(options.straddle) + "/" +
-                   toString(options.bounds));
+      SCOPED_TRACE(scene.name + ", " + describe(options));
       KdTree tree = buildKdTree(scene.soup, options);
       std::map<std::uint32_t, int> stored = storedTriangles(tree);
       for (std::uint32_t i = 0; i < scene.soup.size(); ++i) {

@@ -7,6 +7,27 @@
 
 namespace kdtrace::testing {
 
+std::vector<KdTreeOptions> allKdVariants() {
+  std::vector<KdTreeOptions> variants;
+  for (SplitMethod split : {SplitMethod::middle, SplitMethod::sah})
+    for (StraddlePolicy straddle : {StraddlePolicy::node, StraddlePolicy::both, StraddlePolicy::clip})
+      for (ChildBounds bounds : {ChildBounds::cell, ChildBounds::tight})
+        for (Traversal traversal : {Traversal::recursive, Traversal::ordered}) {
+          KdTreeOptions options;
+          options.split = split;
+          options.straddle = straddle;
+          options.bounds = bounds;
+          options.traversal = traversal;
+          options.leaf_size = split == SplitMethod::sah ? 1 : 16;
+          variants.push_back(options);
+        }
+  return variants;
+}
+
+std::string describe(const KdTreeOptions& o) {
+  return toString(o.split) + "/" + toString(o.straddle) + "/" + toString(o.bounds) + "/" + toString(o.traversal);
+}
+
 Vec3 randomPoint(std::mt19937& random, const Bounds3& box) {
   Vec3 p;
   for (int axis = 0; axis < 3; ++axis)

@@ -2,6 +2,7 @@
 // Scenes and rays for the engine's differential tests: the teapot and the
 // degenerate cases that break careless trees.
 
+#include "accel/kd/kd_options.h"
 #include "accel/triangle_soup.h"
 
 #include <random>
@@ -23,6 +24,11 @@ std::vector<NamedScene> differentialScenes();
 // points on axis-aligned planes through its triangles' corners (where splits
 // lie), and with zero direction components.
 std::vector<Ray> differentialRays(const TriangleSoup& soup, std::size_t count, unsigned seed);
+
+// Every combination of split, straddle policy, bounds and traversal; the
+// SAH with leaf size 1, the middle split with the assignment's 16.
+std::vector<KdTreeOptions> allKdVariants();
+std::string describe(const KdTreeOptions& options);
 
 Vec3 randomPoint(std::mt19937& random, const Bounds3& box);
 Vec3 randomDirection(std::mt19937& random);
