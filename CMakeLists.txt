@@ -57,6 +57,7 @@ target_compile_options(kdtrace_engine PUBLIC -ffp-contract=off)
 
 add_executable(kdtrace
   src/cli/accelerator_options.cpp
+  src/cli/bench_command.cpp
   src/cli/commands.cpp
   src/cli/main.cpp
   src/cli/output_file.cpp
@@ -67,6 +68,16 @@ add_executable(kdtrace
 target_link_libraries(kdtrace PRIVATE kdtrace_engine CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(kdtrace PRIVATE -Wall -Wextra -pedantic)
 set_target_properties(kdtrace PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+# Embree is only the benchmark's comparator: without it the bench measures
+# the engine alone (scripts/bench installs it).
+find_package(Threads REQUIRED)
+target_link_libraries(kdtrace PRIVATE Threads::Threads)
+find_package(embree 3 CONFIG QUIET)
+if(embree_FOUND)
+  target_sources(kdtrace PRIVATE src/bench/embree_scene.cpp)
+  target_link_libraries(kdtrace PRIVATE embree)
+  target_compile_definitions(kdtrace PRIVATE KDTRACE_HAVE_EMBREE)
+endif()
 
 add_subdirectory(classic)
 

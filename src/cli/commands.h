@@ -10,6 +10,7 @@ namespace kdtrace {
 // Each command registers its options and the action to run once parsed.
 void addTeapotCommand(CLI::App& app);
 void addRenderCommand(CLI::App& app);
+void addBenchCommand(CLI::App& app);
 
 // Runs the action of the subcommand that was given.
 void runSelectedCommand(CLI::App& app);

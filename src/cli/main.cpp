@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   kdtrace::addTeapotCommand(app);
   kdtrace::addRenderCommand(app);
+  kdtrace::addBenchCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

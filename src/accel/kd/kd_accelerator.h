@@ -47,6 +47,7 @@ private:
   struct Search {
     typename Test::Prepared prepared;
     float t_max;   // the nearest hit so far, or the ray's end
+    Vec3 inverse_direction;  // for the split planes' t, a product instead of a division
     bool found = false;
   };
 
@@ -54,7 +55,8 @@ private:
   bool query(const Ray& ray, float t_max, Hit& nearest, QueryContext<Counting>& context) const {
     if (tree_.nodes.empty()) return false;
     context.mailbox.nextRay();
-    Search<Test> search{Test::prepare(ray), t_max};
+    const Vec3& d = ray.direction;
+    Search<Test> search{Test::prepare(ray), t_max, Vec3(1 / d.x, 1 / d.y, 1 / d.z)};
     if (tree_.options.traversal == Traversal::recursive) {
       visitRecursively<Test, AnyHit>(0, ray, search, nearest, context);
     } else {
@@ -128,7 +130,7 @@ private:
       TraversalEntry far;
       int next = node.isLeaf() ? 0
                  : tight       ? chooseByBoxes(node, current, ray, search.t_max, far)
-                               : chooseBySplit(node, current, ray, far);
+                               : chooseBySplit(node, current, ray, search.inverse_direction, far);
       if (next == 2) context.stack[stack_size++] = far;
       if (next == 0) {
         // The next waiting node that can still hold a nearer hit. Nodes on
@@ -151,7 +153,7 @@ private:
   // children to visit (0, 1, or 2 with far to be pushed) and moves current
   // to the first of them. Within a relative slack of the plane both are
   // visited, so rounding never skips a cell the ray touches.
-  int chooseBySplit(const KdNode& node, TraversalEntry& current, const Ray& ray,
+  int chooseBySplit(const KdNode& node, TraversalEntry& current, const Ray& ray, const Vec3& inverse_direction,
                     TraversalEntry& far) const {
     const int axis = node.axis();
     const float origin = ray.origin[axis], direction = ray.direction[axis];
@@ -175,7 +177,7 @@ private:
       current.node = near_child;
       return 2;
     }
-    const float t_split = (node.split - origin) / direction;
+    const float t_split = (node.split - origin) * inverse_direction[axis];
     if (t_split > current.t_exit * kSlack || t_split < 0) {
       current.node = near_child;
       return 1;

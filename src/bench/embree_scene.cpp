@@ -1,0 +1,136 @@
+#include "bench/embree_scene.h"
+
+#include <chrono>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace kdtrace {
+namespace {
+
+void setRay(const Ray& ray, float t_max, float& ox, float& oy, float& oz, float& dx, float& dy, float& dz,
+            float& tnear, float& tfar) {
+  ox = ray.origin.x;
+  oy = ray.origin.y;
+  oz = ray.origin.z;
+  dx = ray.direction.x;
+  dy = ray.direction.y;
+  dz = ray.direction.z;
+  tnear = 0;
+  tfar = t_max;
+}
+
+}  // namespace
+
+EmbreeScene::EmbreeScene(const Mesh& mesh, int threads) {
+  std::string config = "threads=" + std::to_string(threads);
+  device_ = rtcNewDevice(config.c_str());
+  if (device_ == nullptr) throw std::runtime_error("Embree: cannot create a device");
+  auto start = std::chrono::steady_clock::now();
+  scene_ = rtcNewScene(device_);
+  RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+  // Embree reads vertices 16 bytes at a time: one float of padding at the end.
+  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
+      geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.positions.size()));
+  for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
+    vertices[3 * i] = mesh.positions[i].x;
+    vertices[3 * i + 1] = mesh.positions[i].y;
+    vertices[3 * i + 2] = mesh.positions[i].z;
+  }
+  auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+      geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), mesh.triangles.size()));
+  for (std::size_t i = 0; i < mesh.triangles.size(); ++i)
+    for (int k = 0; k < 3; ++k) indices[3 * i + k] = mesh.triangles[i][k];
+  rtcCommitGeometry(geometry);
+  rtcAttachGeometry(scene_, geometry);
+  rtcReleaseGeometry(geometry);
+  rtcCommitScene(scene_);
+  build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+EmbreeScene::~EmbreeScene() {
+  rtcReleaseScene(scene_);
+  rtcReleaseDevice(device_);
+}
+
+bool EmbreeSingleQueries::nearest(const Ray& ray, Hit& hit) {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit rh;
+  setRay(ray, std::numeric_limits<float>::infinity(), rh.ray.org_x, rh.ray.org_y, rh.ray.org_z, rh.ray.dir_x,
+         rh.ray.dir_y, rh.ray.dir_z, rh.ray.tnear, rh.ray.tfar);
+  rh.ray.time = 0;
+  rh.ray.mask = ~0u;
+  rh.ray.id = 0;
+  rh.ray.flags = 0;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(scene_, &context, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
+  hit.t = rh.ray.tfar;
+  hit.triangle = rh.hit.primID;
+  // Embree's (u, v) weigh the second and third corners.
+  hit.u = 1 - rh.hit.u - rh.hit.v;
+  hit.v = rh.hit.u;
+  return true;
+}
+
+bool EmbreeSingleQueries::occluded(const Ray& ray, float t_max) {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRay r;
+  setRay(ray, t_max, r.org_x, r.org_y, r.org_z, r.dir_x, r.dir_y, r.dir_z, r.tnear, r.tfar);
+  r.time = 0;
+  r.mask = ~0u;
+  r.id = 0;
+  r.flags = 0;
+  rtcOccluded1(scene_, &context, &r);
+  return r.tfar < 0;  // Embree sets tfar to -inf when occluded
+}
+
+void EmbreePacketWorker::traceTile(const Tile& tile, const Camera& camera, const CourseLighting& lighting,
+                                   ImageCounts& counts) {
+  for (int x = tile.x0; x < tile.x1; ++x) {
+    for (int y0 = tile.y0; y0 < tile.y1; y0 += 8) {
+      alignas(32) int valid[8];
+      alignas(32) RTCRayHit8 primary;
+      Ray rays[8];
+      for (int i = 0; i < 8; ++i) {
+        int y = y0 + i;
+        valid[i] = y < tile.y1 ? -1 : 0;
+        rays[i] = camera.primaryRay(x, std::min(y, tile.y1 - 1));
+        setRay(rays[i], std::numeric_limits<float>::infinity(), primary.ray.org_x[i], primary.ray.org_y[i],
+               primary.ray.org_z[i], primary.ray.dir_x[i], primary.ray.dir_y[i], primary.ray.dir_z[i],
+               primary.ray.tnear[i], primary.ray.tfar[i]);
+        primary.ray.time[i] = 0;
+        primary.ray.mask[i] = ~0u;
+        primary.ray.id[i] = static_cast<unsigned>(i);
+        primary.ray.flags[i] = 0;
+        primary.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+      }
+      RTCIntersectContext context;
+      rtcInitIntersectContext(&context);
+      rtcIntersect8(valid, scene_, &context, &primary);
+      alignas(32) int shadow_valid[8];
+      alignas(32) RTCRay8 shadow;
+      for (int i = 0; i < 8; ++i) {
+        bool hit = valid[i] && primary.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
+        shadow_valid[i] = hit ? -1 : 0;
+        counts.hits += hit;
+        Hit h;
+        h.t = hit ? primary.ray.tfar[i] : 0;
+        Ray s = lighting.shadowRay(rays[i], h);
+        setRay(s, 1.0f, shadow.org_x[i], shadow.org_y[i], shadow.org_z[i], shadow.dir_x[i], shadow.dir_y[i],
+               shadow.dir_z[i], shadow.tnear[i], shadow.tfar[i]);
+        shadow.time[i] = 0;
+        shadow.mask[i] = ~0u;
+        shadow.id[i] = static_cast<unsigned>(i);
+        shadow.flags[i] = 0;
+      }
+      rtcInitIntersectContext(&context);
+      rtcOccluded8(shadow_valid, scene_, &context, &shadow);
+      for (int i = 0; i < 8; ++i) counts.occluded += shadow_valid[i] && shadow.tfar[i] < 0;
+    }
+  }
+}
+
+}  // namespace kdtrace

@@ -1,0 +1,198 @@
+// kdtrace bench: the engine's fastest configuration against Embree on the
+// same scenes, camera and rays. Every image is the course's: one primary ray
+// per pixel and one shadow ray per hit. The systems take turns run after
+// run, so that the machine's changing load spreads over all of them, and
+// each figure is the median of the runs.
+
+#include "bench/engine_queries.h"
+#include "bench/parallel_tracer.h"
+#include "cli/commands.h"
+#include "cli/output_file.h"
+#include "scene/scene_loader.h"
+#include "scene/teapot.h"
+#ifdef KDTRACE_HAVE_EMBREE
+#include "bench/embree_scene.h"
+#endif
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <memory>
+
+namespace kdtrace {
+namespace {
+
+struct BenchArguments {
+  std::vector<std::string> scenes = {"teapot", "teapot-100k", "teapot-1.6m", "dragon"};
+  std::string dragon = "build/data/dragon_vrip.ply.gz";
+  std::vector<int> threads = {1, 2};
+  int runs = 5;
+  std::string json;
+};
+
+struct BenchScene {
+  std::string name;
+  Mesh mesh;
+  bool course_camera;
+  int size;  // width = height
+};
+
+BenchScene loadBenchScene(const std::string& name, const BenchArguments& a) {
+  if (name == "teapot") return {name, makeTeapot(10), true, 256};
+  if (name == "teapot-100k") return {name, makeTeapot(40), true, 256};
+  if (name == "teapot-1.6m") return {name, makeTeapot(160), true, 256};
+  if (name == "dragon") return {name, loadMesh(a.dragon), false, 512};
+  return {name, loadMesh(name), false, 512};
+}
+
+// One system's measurement: how to trace an image, and its figures.
+struct Measurement {
+  std::string system, mode;
+  int threads;
+  double build_seconds;
+  std::function<ImageCounts()> trace;
+  std::vector<double> times{};
+  ImageCounts counts{};
+};
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : (v[v.size() / 2 - 1] + v[v.size() / 2]) / 2;
+}
+
+std::string cpuName() {
+  std::ifstream cpuinfo("/proc/cpuinfo");
+  for (std::string line; std::getline(cpuinfo, line);)
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+  return "unknown CPU";
+}
+
+const Measurement* comparator(const std::vector<Measurement>& all, const Measurement& m) {
+  for (const Measurement& other : all)
+    if (other.system == "embree" && other.mode == m.mode && other.threads == m.threads) return &other;
+  return nullptr;
+}
+
+nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments& a) {
+  const int size = scene.size;
+  Bounds3 box;
+  for (const Vec3& p : scene.mesh.positions) box.extend(p);
+  const Camera camera = scene.course_camera ? Camera::course(size, size) : Camera::framing(box, size, size);
+  const CourseLighting lighting = scene.course_camera ? CourseLighting() : CourseLighting::relativeTo(camera, box);
+  const TriangleSoup soup(scene.mesh);
+  std::cerr << "bench: " << scene.name << ", " << scene.mesh.triangles.size() << " triangles: building\n";
+  const KdAccelerator engine(soup, buildKdTree(soup, fastOptions()));
+  std::vector<Measurement> measurements;
+  for (int t : a.threads)
+    measurements.push_back({"kdtrace fast", "single", t, engine.tree().build_seconds, [&, t] {
+                              return traceImage(camera, lighting, size, size, t, [&] {
+                                return SingleRayWorker<EngineQueries<KdAccelerator>>{EngineQueries<KdAccelerator>(engine)};
+                              });
+                            }});
+#ifdef KDTRACE_HAVE_EMBREE
+  std::vector<std::unique_ptr<EmbreeScene>> embree;
+  for (int t : a.threads) {
+    embree.push_back(std::make_unique<EmbreeScene>(scene.mesh, t));
+    const EmbreeScene& e = *embree.back();
+    measurements.push_back({"embree", "single", t, e.buildSeconds(), [&, t] {
+                              return traceImage(camera, lighting, size, size, t, [&] {
+                                return SingleRayWorker<EmbreeSingleQueries>{EmbreeSingleQueries(e)};
+                              });
+                            }});
+    measurements.push_back({"embree", "packet8", t, e.buildSeconds(), [&, t] {
+                              return traceImage(camera, lighting, size, size, t, [&] { return EmbreePacketWorker(e); });
+                            }});
+  }
+#endif
+  for (int run = 0; run < a.runs; ++run) {
+    for (Measurement& m : measurements) {
+      auto start = std::chrono::steady_clock::now();
+      m.counts = m.trace();
+      m.times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    }
+  }
+  nlohmann::ordered_json result;
+  result["scene"] = scene.name;
+  result["triangles"] = scene.mesh.triangles.size();
+  result["image"] = std::to_string(size) + " x " + std::to_string(size);
+  result["camera"] = scene.course_camera ? "course" : "auto";
+  result["tree_bytes_per_triangle"] = double(engine.tree().bytes()) / double(soup.size());
+  for (const Measurement& m : measurements) {
+    const double seconds = median(m.times);
+    const double rays = double(size) * size + double(m.counts.hits);
+    nlohmann::ordered_json j;
+    j["system"] = m.system;
+    j["mode"] = m.mode;
+    j["threads"] = m.threads;
+    j["build_seconds"] = m.build_seconds;
+    j["trace_ms"] = seconds * 1000;
+    j["mrays_per_second"] = rays / seconds / 1e6;
+    j["hits"] = m.counts.hits;
+    j["occluded"] = m.counts.occluded;
+    if (const Measurement* e = comparator(measurements, m); e && m.system != "embree")
+      j["ratio_to_embree"] = seconds / median(e->times);
+    result["results"].push_back(j);
+  }
+  return result;
+}
+
+void printScene(const nlohmann::ordered_json& s) {
+  std::printf("\n%s: %s triangles, %s, %s camera; tree %.1f bytes per triangle\n", s["scene"].get<std::string>().c_str(),
+              std::to_string(s["triangles"].get<std::size_t>()).c_str(), s["image"].get<std::string>().c_str(),
+              s["camera"].get<std::string>().c_str(), s["tree_bytes_per_triangle"].get<double>());
+  std::printf("  %-13s %-8s %7s %9s %10s %9s %9s %9s %8s\n", "system", "rays", "threads", "build s", "trace ms",
+              "Mrays/s", "hits", "occluded", "/ embree");
+  for (const auto& r : s["results"]) {
+    std::string ratio = r.contains("ratio_to_embree") ? std::to_string(r["ratio_to_embree"].get<double>()).substr(0, 4) : "";
+    std::printf("  %-13s %-8s %7d %9.3f %10.2f %9.1f %9llu %9llu %8s\n", r["system"].get<std::string>().c_str(),
+                r["mode"].get<std::string>().c_str(), r["threads"].get<int>(), r["build_seconds"].get<double>(),
+                r["trace_ms"].get<double>(), r["mrays_per_second"].get<double>(),
+                static_cast<unsigned long long>(r["hits"].get<std::uint64_t>()),
+                static_cast<unsigned long long>(r["occluded"].get<std::uint64_t>()), ratio.c_str());
+  }
+}
+
+void run(const BenchArguments& a) {
+  nlohmann::ordered_json all;
+  all["cpu"] = cpuName();
+  all["cores"] = std::thread::hardware_concurrency();
+  all["runs"] = a.runs;
+#ifdef KDTRACE_HAVE_EMBREE
+  all["embree"] = RTC_VERSION_STRING;
+#else
+  all["embree"] = nullptr;
+  std::cerr << "bench: built without Embree (install libembree-dev and rebuild): the engine alone\n";
+#endif
+  std::printf("kdtrace bench on %s, %u cores; medians of %d runs\n", all["cpu"].get<std::string>().c_str(),
+              all["cores"].get<unsigned>(), a.runs);
+  for (const std::string& name : a.scenes) {
+    nlohmann::ordered_json scene = benchScene(loadBenchScene(name, a), a);
+    printScene(scene);
+    std::fflush(stdout);
+    all["scenes"].push_back(scene);
+  }
+  if (!a.json.empty()) writeFileAtomically(a.json, all.dump(2) + "\n");
+}
+
+}  // namespace
+
+void addBenchCommand(CLI::App& app) {
+  auto a = std::make_shared<BenchArguments>();
+  CLI::App* command = app.add_subcommand(
+      "bench", "Trace the same images through kdtrace's fastest tree and through Embree, and compare");
+  command->add_option("--scenes", a->scenes, "teapot, teapot-100k, teapot-1.6m, dragon, or OBJ/PLY files")
+      ->capture_default_str();
+  command->add_option("--dragon", a->dragon, "the Stanford dragon (scripts/bench fetches it)")->capture_default_str();
+  command->add_option("--threads", a->threads, "thread counts to measure")->check(CLI::Range(1, 256))->capture_default_str();
+  command->add_option("--runs", a->runs, "images per system; the median is reported")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  command->add_option("--json", a->json, "also write the results as JSON");
+  setAction(command, [a] { run(*a); });
+}
+
+}  // namespace kdtrace
