@@ -3,6 +3,7 @@
 #include "scene/bpt_reader.h"
 #include "scene/weld.h"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -52,9 +53,13 @@ Mesh makeTeapot(int quads_per_side) {
   Mesh soup;
   for (const BezierPatch& patch : newellTeapotPatches())
     tessellatePatch(patch, quads_per_side, soup);
-  // Seam vertices agree to float rounding; a thousandth of a grid step
-  // is far below any real gap between distinct vertices.
-  return weldVertices(soup, 1e-5f / static_cast<float>(quads_per_side));
+  // Seam vertices agree to float rounding, a few 1e-7 at the teapot's
+  // size; the closest distinct vertices, on the ring around a pole, lie
+  // about 1.5 / N^2 apart (and some control points of the lid's knob
+  // 1e-3). A fifteenth of that, within [1e-6, 1e-4], tells them apart up
+  // to N = 300 and beyond.
+  const float n = static_cast<float>(quads_per_side);
+  return weldVertices(soup, std::clamp(0.1f / (n * n), 1e-6f, 1e-4f));
 }
 
 }  // namespace kdtrace

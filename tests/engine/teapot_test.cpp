@@ -13,7 +13,7 @@ TEST(Teapot, CourseTessellationHas6320Triangles) {
 
 TEST(Teapot, EveryTessellationDropsOnlyThePoleTriangles) {
   // 32 patches of 2 N^2 triangles; 8 patches end in a pole, losing N each.
-  for (int n : {1, 2, 5, 16, 40}) {
+  for (int n : {1, 2, 5, 16, 40, 160}) {
     EXPECT_EQ(makeTeapot(n).triangles.size(), 64u * n * n - 8u * n) << "N = " << n;
   }
 }
