@@ -24,12 +24,14 @@ std::map<std::uint32_t, int> storedTriangles(const KdTree& tree) {
   std::map<std::uint32_t, int> stored;
   for (std::size_t n = 0; n < tree.nodes.size(); ++n) {
     const KdNode& node = tree.nodes[n];
-    for (std::uint32_t i = node.first; i < node.first + node.count; ++i) ++stored[tree.triangle_indices.at(i)];
+    const TriangleRun run = tree.ownTriangles(static_cast<std::uint32_t>(n));
+    for (std::uint32_t i = run.first; i < run.first + run.count; ++i) ++stored[tree.triangle_indices.at(i)];
     if (node.isLeaf()) continue;
     EXPECT_LT(n + 1, tree.nodes.size());
     EXPECT_LT(node.aboveChild(), tree.nodes.size());
     EXPECT_GT(node.aboveChild(), n + 1);
     // Children lie within their parent.
+    if (tree.boxes.size() < tree.nodes.size()) continue;
     for (std::uint32_t child : {std::uint32_t(n + 1), node.aboveChild()}) {
       const Bounds3& b = tree.boxes[child];
       if (b.isEmpty()) continue;
@@ -72,9 +74,9 @@ TEST(KdStructure, ClassicMatchesTheAssignmentsLeafBound) {
   KdTree tree = buildKdTree(teapot.soup, classicOptions());
   std::size_t leaves = 0;
   for (const KdNode& node : tree.nodes)
-    if (node.isLeaf() && node.count > 0) {
+    if (node.isLeaf() && node.leafTriangles().count > 0) {
       ++leaves;
-      EXPECT_LT(node.count, 16u);
+      EXPECT_LT(node.leafTriangles().count, 16u);
     }
   EXPECT_GT(leaves, 150u);
 }
@@ -85,7 +87,7 @@ TEST(KdStructure, EmptySceneGivesAnEmptyLeaf) {
     KdTree tree = buildKdTree(empty, options);
     ASSERT_EQ(tree.nodes.size(), 1u);
     EXPECT_TRUE(tree.nodes[0].isLeaf());
-    EXPECT_EQ(tree.nodes[0].count, 0u);
+    EXPECT_EQ(tree.nodes[0].leafTriangles().count, 0u);
   }
 }
 

@@ -67,10 +67,9 @@ private:
 
   // Tests the node's own triangles; true when an any-hit query is answered.
   template <typename Test, bool AnyHit, bool Counting>
-  bool testTriangles(const KdNode& node, Search<Test>& search, Hit& nearest,
-                     QueryContext<Counting>& context) const {
+  bool testTriangles(TriangleRun run, Search<Test>& search, Hit& nearest, QueryContext<Counting>& context) const {
     const bool mailbox = tree_.options.usesMailbox();
-    for (std::uint32_t i = node.first; i < node.first + node.count; ++i) {
+    for (std::uint32_t i = run.first; i < run.first + run.count; ++i) {
       std::uint32_t triangle = tree_.triangle_indices[i];
       if (mailbox && !context.mailbox.firstVisit(triangle)) continue;
       context.counter.test();
@@ -109,39 +108,57 @@ private:
           visitRecursively<Test, AnyHit>(node.aboveChild(), ray, search, nearest, context))
         return true;
     }
-    return testTriangles<Test, AnyHit>(node, search, nearest, context);
+    return testTriangles<Test, AnyHit>(tree_.ownTriangles(index), search, nearest, context);
   }
 
   template <typename Test, bool AnyHit, bool Counting>
   void visitInOrder(const Ray& ray, Search<Test>& search, Hit& nearest,
                     QueryContext<Counting>& context) const {
+    if (tree_.options.bounds == ChildBounds::tight)
+      visitBoxesOrCellsInOrder<Test, AnyHit, true>(ray, search, nearest, context);
+    else
+      visitBoxesOrCellsInOrder<Test, AnyHit, false>(ray, search, nearest, context);
+  }
+
+  template <typename Test, bool AnyHit, bool Tight, bool Counting>
+  void visitBoxesOrCellsInOrder(const Ray& ray, Search<Test>& search, Hit& nearest,
+                    QueryContext<Counting>& context) const {
     TraversalEntry current{0, 0, 0};
     if (!tree_.boxes[0].intersect(ray, search.t_max, current.t_enter, current.t_exit)) return;
     std::size_t stack_size = 0;
-    const bool tight = tree_.options.bounds == ChildBounds::tight;
+    const bool inner_lists = !tree_.inner_lists.empty();
     while (true) {
-      const KdNode& node = tree_.nodes[current.node];
-      if (node.isLeaf()) {
-        context.counter.leaf();
-      } else {
+      // Down to a leaf, pushing the far children the ray also crosses.
+      bool reached_leaf = true;
+      while (!tree_.nodes[current.node].isLeaf()) {
+        const KdNode& node = tree_.nodes[current.node];
         context.counter.step();
-      }
-      if (node.count > 0 && testTriangles<Test, AnyHit>(node, search, nearest, context)) return;
-      TraversalEntry far;
-      int next = node.isLeaf() ? 0
-                 : tight       ? chooseByBoxes(node, current, ray, search.t_max, far)
+        if (inner_lists) {
+          const TriangleRun run = tree_.inner_lists[current.node];
+          if (run.count > 0 && testTriangles<Test, AnyHit>(run, search, nearest, context)) return;
+        }
+        TraversalEntry far;
+        const int next = Tight ? chooseByBoxes(node, current, ray, search.t_max, far)
                                : chooseBySplit(node, current, ray, search.inverse_direction, far);
-      if (next == 2) context.stack[stack_size++] = far;
-      if (next == 0) {
-        // The next waiting node that can still hold a nearer hit. Nodes on
-        // the stack mostly come front to back, but not always (a ray in a
-        // split plane visits both sides over the same interval), so each
-        // one is checked rather than the first too far ending the search.
-        do {
-          if (stack_size == 0) return;
-          current = context.stack[--stack_size];
-        } while (current.t_enter > search.t_max * kSlack);
+        if (next == 2) context.stack[stack_size++] = far;
+        if (next == 0) {
+          reached_leaf = false;
+          break;
+        }
       }
+      if (reached_leaf) {
+        context.counter.leaf();
+        const TriangleRun run = tree_.nodes[current.node].leafTriangles();
+        if (run.count > 0 && testTriangles<Test, AnyHit>(run, search, nearest, context)) return;
+      }
+      // The next waiting node that can still hold a nearer hit. Nodes on
+      // the stack mostly come front to back, but not always (a ray in a
+      // split plane visits both sides over the same interval), so each one
+      // is checked rather than the first too far ending the search.
+      do {
+        if (stack_size == 0) return;
+        current = context.stack[--stack_size];
+      } while (current.t_enter > search.t_max * kSlack);
     }
   }
 

@@ -45,17 +45,32 @@ std::uint32_t KdTreeWriter::addNode(const Bounds3& box) {
   return static_cast<std::uint32_t>(tree_.nodes.size() - 1);
 }
 
-void KdTreeWriter::setTriangles(std::uint32_t node, const std::vector<KdReference>& references) {
-  tree_.nodes[node].first = static_cast<std::uint32_t>(tree_.triangle_indices.size());
-  tree_.nodes[node].count = static_cast<std::uint32_t>(references.size());
+TriangleRun KdTreeWriter::appendTriangles(const std::vector<KdReference>& references) {
+  TriangleRun run{static_cast<std::uint32_t>(tree_.triangle_indices.size()),
+                  static_cast<std::uint32_t>(references.size())};
   for (const KdReference& r : references) tree_.triangle_indices.push_back(r.triangle);
+  return run;
+}
+
+void KdTreeWriter::setInnerTriangles(std::uint32_t node, const std::vector<KdReference>& references) {
+  if (references.empty()) return;
+  if (tree_.inner_lists.size() <= node) tree_.inner_lists.resize(node + 1);
+  tree_.inner_lists[node] = appendTriangles(references);
 }
 
 void KdTreeWriter::makeLeaf(std::uint32_t node, const std::vector<KdReference>& references,
                             unsigned depth) {
-  setTriangles(node, references);
+  tree_.nodes[node].makeLeaf(appendTriangles(references));
   ++tree_.leaves;
   tree_.max_depth = std::max(tree_.max_depth, depth);
+}
+
+KdTree KdTreeWriter::finish() {
+  if (!tree_.inner_lists.empty()) tree_.inner_lists.resize(tree_.nodes.size());
+  bool boxes_used = tree_.options.traversal == Traversal::recursive || tree_.options.bounds == ChildBounds::tight;
+  if (!boxes_used) tree_.boxes.resize(1);
+  tree_.boxes.shrink_to_fit();
+  return std::move(tree_);
 }
 
 void KdTreeWriter::makeInner(std::uint32_t node, int axis, float split, std::uint32_t above_child) {

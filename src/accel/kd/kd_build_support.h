@@ -37,8 +37,8 @@ public:
 
   // Appends a node with its box; its triangles and kind are set later.
   std::uint32_t addNode(const Bounds3& box);
-  // Gives the node its own triangle list (a leaf's, or straddlers').
-  void setTriangles(std::uint32_t node, const std::vector<KdReference>& references);
+  // Gives an inner node its own list, the straddlers of straddle=node.
+  void setInnerTriangles(std::uint32_t node, const std::vector<KdReference>& references);
   void makeLeaf(std::uint32_t node, const std::vector<KdReference>& references, unsigned depth);
   void makeInner(std::uint32_t node, int axis, float split, std::uint32_t above_child);
 
@@ -48,9 +48,12 @@ public:
   bool withinBudget() const { return tree_.triangle_indices.size() < budget_; }
 
   std::uint32_t nodeCount() const { return static_cast<std::uint32_t>(tree_.nodes.size()); }
-  KdTree finish() { return std::move(tree_); }
+  // Drops the node boxes the traversal does not use.
+  KdTree finish();
 
 private:
+  TriangleRun appendTriangles(const std::vector<KdReference>& references);
+
   KdTree tree_;
   std::size_t budget_;
 };

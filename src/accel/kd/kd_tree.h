@@ -1,7 +1,8 @@
 #pragma once
-// A k-d tree over a triangle soup, stored flat: nodes in depth-first order,
-// each inner node's below child right after it, the above child wherever
-// its subtree starts.
+// A k-d tree over a triangle soup, stored flat: eight-byte nodes in
+// depth-first order, each inner node's below child right after it, the
+// above child wherever its subtree starts; leaves as runs of triangle
+// indices.
 
 #include "accel/kd/kd_options.h"
 #include "geometry/bounds3.h"
@@ -11,28 +12,49 @@
 
 namespace kdtrace {
 
-struct KdNode {
-  static constexpr std::uint32_t kLeafAxis = 3;
-
-  float split = 0;                // inner nodes: the plane's position on axis()
-  std::uint32_t axis_and_above = kLeafAxis;  // bits 0-1: axis (3: leaf); 2-31: above child
-  std::uint32_t first = 0;        // the node's triangles: triangle_indices[first, first + count)
+// A run of triangle references: triangle_indices[first, first + count).
+struct TriangleRun {
+  std::uint32_t first = 0;
   std::uint32_t count = 0;
+};
 
-  bool isLeaf() const { return (axis_and_above & 3u) == kLeafAxis; }
-  int axis() const { return static_cast<int>(axis_and_above & 3u); }
-  std::uint32_t aboveChild() const { return axis_and_above >> 2; }
+// Eight bytes: the split (inner nodes) or the first reference (leaves), and
+// the axis (3: leaf) with the above child (inner) or the count (leaves).
+struct KdNode {
+  static constexpr std::uint32_t kLeafTag = 3;
 
+  union {
+    float split;
+    std::uint32_t first;
+  };
+  std::uint32_t bits = kLeafTag;
+
+  KdNode() : first(0) {}
+
+  bool isLeaf() const { return (bits & 3u) == kLeafTag; }
+  int axis() const { return static_cast<int>(bits & 3u); }
+  std::uint32_t aboveChild() const { return bits >> 2; }
+  TriangleRun leafTriangles() const { return {first, bits >> 2}; }
+
+  void makeLeaf(TriangleRun run) {
+    first = run.first;
+    bits = (run.count << 2) | kLeafTag;
+  }
   void makeInner(int axis, float position, std::uint32_t above_child) {
     split = position;
-    axis_and_above = (above_child << 2) | static_cast<std::uint32_t>(axis);
+    bits = (above_child << 2) | static_cast<std::uint32_t>(axis);
   }
 };
+static_assert(sizeof(KdNode) == 8, "nodes are eight bytes");
 
 struct KdTree {
   KdTreeOptions options;
   std::vector<KdNode> nodes;
-  std::vector<Bounds3> boxes;  // per node: its cell, or its tight box
+  // straddle=node: each node's own list (inner nodes; empty otherwise).
+  std::vector<TriangleRun> inner_lists;
+  // Each node's box (its cell, or its tight box) where the traversal needs
+  // them: recursive, or tight bounds. Otherwise the root's alone.
+  std::vector<Bounds3> boxes;
   std::vector<std::uint32_t> triangle_indices;
 
   // Figures of the build.
@@ -40,9 +62,16 @@ struct KdTree {
   std::size_t leaves = 0;
   double build_seconds = 0;
 
+  // The node's own triangles: a leaf's, or an inner node's straddlers.
+  TriangleRun ownTriangles(std::uint32_t index) const {
+    const KdNode& node = nodes[index];
+    if (node.isLeaf()) return node.leafTriangles();
+    return inner_lists.empty() ? TriangleRun{} : inner_lists[index];
+  }
+
   std::size_t bytes() const {
-    return nodes.size() * sizeof(KdNode) + boxes.size() * sizeof(Bounds3) +
-           triangle_indices.size() * sizeof(std::uint32_t);
+    return nodes.size() * sizeof(KdNode) + inner_lists.size() * sizeof(TriangleRun) +
+           boxes.size() * sizeof(Bounds3) + triangle_indices.size() * sizeof(std::uint32_t);
   }
 };
 

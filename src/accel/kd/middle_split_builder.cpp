@@ -47,7 +47,7 @@ private:
       return;
     }
     std::vector<KdReference>().swap(references);  // the parent's list is no longer needed
-    writer_.setTriangles(node, parts.here);
+    writer_.setInnerTriangles(node, parts.here);
     bool tight = options_.bounds == ChildBounds::tight;
     buildNode(parts.below, tight ? tightBox(parts.below, below_cell) : below_cell, depth + 1);
     std::uint32_t above = writer_.nodeCount();

@@ -99,7 +99,7 @@ private:
     EventLists below, above;
     std::vector<KdReference> here;
     distribute(events, below_cell, above_cell, below, above, here);
-    writer_.setTriangles(node, here);
+    writer_.setInnerTriangles(node, here);
     buildChild(below, below_cell, depth);
     std::uint32_t above_node = writer_.nodeCount();
     buildChild(above, above_cell, depth);
