@@ -18,6 +18,8 @@
 
 #include <chrono>
 #include <cstdio>
+#include <stdexcept>
+#include <type_traits>
 #include <fstream>
 #include <functional>
 #include <iostream>
@@ -32,6 +34,7 @@ struct BenchArguments {
   std::vector<int> threads = {1, 2};
   int runs = 5;
   std::string json;
+  std::string scaling;  // CSV of the scaling study instead of the scenes
 };
 
 struct BenchScene {
@@ -156,7 +159,66 @@ void printScene(const nlohmann::ordered_json& s) {
   }
 }
 
+// Seconds for one image, the median of runs.
+template <typename Trace>
+double medianSeconds(int runs, Trace trace) {
+  std::vector<double> times;
+  for (int i = 0; i < runs; ++i) {
+    auto start = std::chrono::steady_clock::now();
+    trace();
+    times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  return median(times);
+}
+
+// Build time and trace time per ray against the number of triangles, for
+// teapot tessellations from about 1,000 to 1.6 million triangles, one
+// thread, the course camera at 256 x 256. Brute force only while it takes
+// seconds, not hours.
+void scalingStudy(const BenchArguments& a) {
+  std::ofstream csv(a.scaling + ".part");
+  csv << "system,triangles,build_seconds,trace_seconds_per_ray\n";
+  const Camera camera = Camera::course(256, 256);
+  const CourseLighting lighting;
+  for (int n : {4, 6, 10, 20, 40, 80, 160}) {
+    const Mesh mesh = makeTeapot(n);
+    const TriangleSoup soup(mesh);
+    std::cerr << "scaling: " << soup.size() << " triangles\n";
+    auto row = [&](const char* system, double build, double seconds, const ImageCounts& counts) {
+      csv << system << "," << soup.size() << "," << build << "," << seconds / (256.0 * 256 + counts.hits) << "\n";
+    };
+    auto engine = [&](const char* system, const auto& structure, double build, int runs) {
+      using Structure = std::decay_t<decltype(structure)>;
+      ImageCounts counts;
+      double seconds = medianSeconds(runs, [&] {
+        counts = traceImage(camera, lighting, 256, 256, 1,
+                            [&] { return SingleRayWorker<EngineQueries<Structure>>{EngineQueries<Structure>(structure)}; });
+      });
+      row(system, build, seconds, counts);
+    };
+    if (soup.size() <= 7000) engine("brute", BruteForce(soup), 0.0, 1);
+    const KdAccelerator classic(soup, buildKdTree(soup, classicOptions()));
+    engine("classic", classic, classic.tree().build_seconds, a.runs);
+    const KdAccelerator fast(soup, buildKdTree(soup, fastOptions()));
+    engine("fast", fast, fast.tree().build_seconds, a.runs);
+#ifdef KDTRACE_HAVE_EMBREE
+    const EmbreeScene embree(mesh, 1);
+    ImageCounts counts;
+    double seconds = medianSeconds(a.runs, [&] {
+      counts = traceImage(camera, lighting, 256, 256, 1,
+                          [&] { return SingleRayWorker<EmbreeSingleQueries>{EmbreeSingleQueries(embree)}; });
+    });
+    row("embree", embree.buildSeconds(), seconds, counts);
+#endif
+    csv.flush();
+  }
+  csv.close();
+  if (!csv || std::rename((a.scaling + ".part").c_str(), a.scaling.c_str()) != 0)
+    throw std::runtime_error(a.scaling + ": cannot write the file");
+}
+
 void run(const BenchArguments& a) {
+  if (!a.scaling.empty()) return scalingStudy(a);
   nlohmann::ordered_json all;
   all["cpu"] = cpuName();
   all["cores"] = std::thread::hardware_concurrency();
@@ -192,6 +254,8 @@ void addBenchCommand(CLI::App& app) {
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
   command->add_option("--json", a->json, "also write the results as JSON");
+  command->add_option("--scaling", a->scaling,
+                      "instead: the scaling study (teapots of 1,000 to 1.6 million triangles) as CSV");
   setAction(command, [a] { run(*a); });
 }
 
