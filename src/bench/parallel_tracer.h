@@ -1,18 +1,12 @@
 #pragma once
 // Traces the benchmark's image: one primary ray per pixel and one shadow ray
-// per hit, as the course's ray tracer does, on a pool of threads taking
-// 16 x 16 tiles from a shared counter. Each thread has its own worker (its
-// query context, mailbox and counts), padded to a cache line of its own so
-// that no two threads ever write to the same line.
+// per hit, as the course's ray tracer does, on the tile pool.
 
 #include "render/camera.h"
 #include "render/course_shading.h"
+#include "render/tile_pool.h"
 
-#include <algorithm>
-#include <atomic>
 #include <cstdint>
-#include <thread>
-#include <vector>
 
 namespace kdtrace {
 
@@ -21,47 +15,23 @@ struct ImageCounts {
   std::uint64_t occluded = 0;
 };
 
-constexpr int kTileSize = 16;
-
-// A tile of pixels: [x0, x1) x [y0, y1).
-struct Tile {
-  int x0, y0, x1, y1;
-};
-
-inline std::vector<Tile> imageTiles(int width, int height) {
-  std::vector<Tile> tiles;
-  for (int y = 0; y < height; y += kTileSize)
-    for (int x = 0; x < width; x += kTileSize)
-      tiles.push_back({x, y, std::min(x + kTileSize, width), std::min(y + kTileSize, height)});
-  return tiles;
-}
-
 // make_worker() gives each thread a worker with
 //   void traceTile(const Tile&, const Camera&, const CourseLighting&, ImageCounts&)
 template <typename MakeWorker>
 ImageCounts traceImage(const Camera& camera, const CourseLighting& lighting, int width, int height,
                        int threads, MakeWorker make_worker) {
-  const std::vector<Tile> tiles = imageTiles(width, height);
-  struct alignas(64) PerThread {
+  using Worker = decltype(make_worker());
+  struct State {
+    Worker worker;
     ImageCounts counts;
   };
-  std::vector<PerThread> per_thread(static_cast<std::size_t>(threads));
-  std::atomic<std::size_t> next{0};
-  auto work = [&](int thread) {
-    auto worker = make_worker();
-    ImageCounts counts;
-    for (std::size_t t; (t = next.fetch_add(1, std::memory_order_relaxed)) < tiles.size();)
-      worker.traceTile(tiles[t], camera, lighting, counts);
-    per_thread[static_cast<std::size_t>(thread)].counts = counts;
-  };
-  std::vector<std::thread> pool;
-  for (int i = 1; i < threads; ++i) pool.emplace_back(work, i);
-  work(0);
-  for (std::thread& t : pool) t.join();
+  auto states = forEachTile(
+      width, height, threads, [&] { return State{make_worker(), ImageCounts()}; },
+      [&](const Tile& tile, State& state) { state.worker.traceTile(tile, camera, lighting, state.counts); });
   ImageCounts total;
-  for (const PerThread& p : per_thread) {
-    total.hits += p.counts.hits;
-    total.occluded += p.counts.occluded;
+  for (const State& s : states) {
+    total.hits += s.counts.hits;
+    total.occluded += s.counts.occluded;
   }
   return total;
 }

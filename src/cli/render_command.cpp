@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <iostream>
 #include <memory>
+#include <thread>
 
 namespace kdtrace {
 namespace {
@@ -32,6 +33,7 @@ struct RenderArguments {
   std::string output = "kdtrace.png";
   std::string stats_json;
   int repeats = 1;
+  int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::vector<std::string> heatmap;  // KIND FILE
   AcceleratorArguments accelerator;
 };
@@ -76,6 +78,7 @@ void run(const RenderArguments& a) {
   report.test = a.test;
   report.accelerator = finishChoice(a.accelerator);
   report.repeats = a.repeats;
+  report.threads = a.threads;
 
   const TriangleSoup soup(mesh);
   const Accelerator accelerator = makeAccelerator(soup, report.accelerator);
@@ -87,6 +90,7 @@ void run(const RenderArguments& a) {
   RenderSettings settings;
   settings.width = a.width;
   settings.height = a.height;
+  settings.threads = a.threads;
   settings.test = testKind(a.test);
   if (!a.heatmap.empty()) settings.heatmap = a.heatmap[0] == "tests" ? Heatmap::tests : Heatmap::steps;
   RenderResult counted;
@@ -99,7 +103,7 @@ void run(const RenderArguments& a) {
   settings.heatmap = Heatmap::none;
   std::vector<double> times;
   for (int i = 0; i < a.repeats; ++i) {
-    // Once a column: far too rare to show in the time.
+    // Once a tile: far too rare to show in the time.
     ProgressBar progress("timing " + std::to_string(i + 1) + "/" + std::to_string(a.repeats));
     settings.progress = progress.callback();
     times.push_back(render(mesh, accelerator, camera, lighting, settings).statistics.trace_seconds);
@@ -134,6 +138,8 @@ void addRenderCommand(CLI::App& app) {
   addAcceleratorOptions(*command, a->accelerator);
   command->add_option("-o,--out", a->output, "image to write: .png, .ppm or .bmp")->capture_default_str();
   command->add_option("--stats-json", a->stats_json, "also write the statistics as JSON to this file");
+  command->add_option("--threads", a->threads, "threads tracing tiles of the image (default: all cores)")
+      ->check(CLI::Range(1, 256));
   command->add_option("--repeat", a->repeats, "timed traces (without counting); the median is reported")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();

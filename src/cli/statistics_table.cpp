@@ -66,6 +66,7 @@ nlohmann::ordered_json toJson(const RenderReport& r) {
   j["build_seconds"] = r.build_seconds;
   j["trace_seconds"] = s.trace_seconds;
   j["repeats"] = r.repeats;
+  j["threads"] = r.threads;
   j["nodes"] = r.tree ? r.tree->nodes.size() : 0;
   j["leaves"] = r.tree ? r.tree->leaves : 0;
   j["max_depth"] = r.tree ? r.tree->max_depth : 0;
@@ -101,7 +102,8 @@ void printTable(const RenderReport& r, std::ostream& out) {
       {"intersections found", grouped(total.intersections_found)},
       {"traversal steps", grouped(total.traversal_steps) + "  (" + fixed(total.traversal_steps / rays, 2) + " per ray)"},
       {"leaves visited", grouped(total.leaves_visited)},
-      {"trace time", fixed(s.trace_seconds * 1000, 1) + " ms" +
+      {"trace time", fixed(s.trace_seconds * 1000, 1) + " ms, " + std::to_string(r.threads) +
+                         (r.threads > 1 ? " threads" : " thread") +
                          (r.repeats > 1 ? "  (median of " + std::to_string(r.repeats) + ")" : "")},
   });
   std::size_t width = 0;

@@ -22,6 +22,7 @@ struct RenderReport {
   const KdTree* tree = nullptr;  // null for brute force
   double build_seconds = 0;
   int repeats = 1;
+  int threads = 1;
   RenderStatistics statistics;  // trace_seconds: the median of the repeats
 };
 

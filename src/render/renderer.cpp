@@ -1,6 +1,9 @@
 #include "render/renderer.h"
 
+#include "render/tile_pool.h"
+
 #include <chrono>
+#include <limits>
 
 namespace kdtrace {
 namespace {
@@ -11,38 +14,61 @@ std::uint32_t heatOf(Heatmap kind, const TraceCounts& before, const TraceCounts&
   return static_cast<std::uint32_t>(after.traversal_steps - before.traversal_steps);
 }
 
+// One thread's share of a render: its query contexts and its figures.
+template <bool Counting>
+struct RenderState {
+  QueryContext<Counting> primary, shadow;
+  RenderStatistics statistics;
+};
+
 template <typename Test, bool Counting, typename Structure>
-void renderWith(const Mesh& mesh, const Structure& structure, const Camera& camera,
-                const CourseLighting& lighting, const RenderSettings& settings, RenderResult& result) {
-  RenderStatistics& statistics = result.statistics;
-  QueryContext<Counting> primary = structure.template makeContext<Counting>();
-  QueryContext<Counting> shadow = structure.template makeContext<Counting>();
+void traceTile(const Tile& tile, const Mesh& mesh, const Structure& structure, const Camera& camera,
+               const CourseLighting& lighting, const RenderSettings& settings, RenderState<Counting>& state,
+               RenderResult& result) {
   const float infinity = std::numeric_limits<float>::infinity();
-  for (int x = 0; x < settings.width; ++x) {
-    for (int y = 0; y < settings.height; ++y) {
-      TraceCounts before = primary.counter.counts;
-      before += shadow.counter.counts;
+  for (int x = tile.x0; x < tile.x1; ++x) {
+    for (int y = tile.y0; y < tile.y1; ++y) {
+      TraceCounts before = state.primary.counter.counts;
+      before += state.shadow.counter.counts;
       const Ray ray = camera.primaryRay(x, y);
       Hit hit;
-      if (structure.template nearestHit<Test>(ray, infinity, hit, primary)) {
-        ++statistics.hits;
-        bool in_shadow = structure.template occluded<Test>(lighting.shadowRay(ray, hit), 1.0f, shadow);
-        statistics.occluded += in_shadow;
+      if (structure.template nearestHit<Test>(ray, infinity, hit, state.primary)) {
+        ++state.statistics.hits;
+        bool in_shadow = structure.template occluded<Test>(lighting.shadowRay(ray, hit), 1.0f, state.shadow);
+        state.statistics.occluded += in_shadow;
         result.image.set(x, y, lighting.shade(mesh, ray, hit, in_shadow));
       }
       if (!result.heat.empty()) {
-        TraceCounts after = primary.counter.counts;
-        after += shadow.counter.counts;
-        result.heat[static_cast<std::size_t>(y) * settings.width + x] =
-            heatOf(settings.heatmap, before, after);
+        TraceCounts after = state.primary.counter.counts;
+        after += state.shadow.counter.counts;
+        result.heat[static_cast<std::size_t>(y) * settings.width + x] = heatOf(settings.heatmap, before, after);
       }
     }
-    if (settings.progress) settings.progress(double(x + 1) / settings.width);
+  }
+}
+
+template <typename Test, bool Counting, typename Structure>
+void renderWith(const Mesh& mesh, const Structure& structure, const Camera& camera,
+                const CourseLighting& lighting, const RenderSettings& settings, RenderResult& result) {
+  auto states = forEachTile(
+      settings.width, settings.height, settings.threads,
+      [&] {
+        return RenderState<Counting>{structure.template makeContext<Counting>(),
+                                     structure.template makeContext<Counting>(), RenderStatistics()};
+      },
+      [&](const Tile& tile, RenderState<Counting>& state) {
+        traceTile<Test>(tile, mesh, structure, camera, lighting, settings, state, result);
+      },
+      settings.progress);
+  RenderStatistics& statistics = result.statistics;
+  for (const RenderState<Counting>& state : states) {
+    statistics.hits += state.statistics.hits;
+    statistics.occluded += state.statistics.occluded;
+    statistics.primary += state.primary.counter.counts;
+    statistics.shadow += state.shadow.counter.counts;
   }
   statistics.primary_rays = std::uint64_t(settings.width) * std::uint64_t(settings.height);
   statistics.shadow_rays = statistics.hits;
-  statistics.primary = primary.counter.counts;
-  statistics.shadow = shadow.counter.counts;
 }
 
 }  // namespace

@@ -1,8 +1,9 @@
 #pragma once
-// Renders a mesh through an accelerator: one primary ray per pixel, column
-// by column as the course does, and one shadow ray per hit, shaded with
-// the course's lighting. Counting is a compile-time choice inside, so that
-// an uncounted render runs without it.
+// Renders a mesh through an accelerator: one primary ray per pixel and one
+// shadow ray per hit, shaded with the course's lighting, in tiles on a pool
+// of threads (each pixel's rays are independent, so the order changes
+// neither the image nor a single count). Counting is a compile-time choice
+// inside, so that an uncounted render runs without it.
 
 #include "accel/accelerator.h"
 #include "geometry/triangle_tests.h"
@@ -36,10 +37,11 @@ enum class Heatmap { none, tests, steps };
 struct RenderSettings {
   int width = 256;
   int height = 256;
+  int threads = 1;
   TriangleTestKind test = TriangleTestKind::optimized;
   bool counting = true;
   Heatmap heatmap = Heatmap::none;  // needs counting
-  // Called after each column with the fraction done (may be empty).
+  // Called after each tile with the fraction done (may be empty).
   std::function<void(double)> progress;
 };
 

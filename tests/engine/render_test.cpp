@@ -64,6 +64,26 @@ TEST(Render, CountsRaysHitsAndShadows) {
   EXPECT_GT(s.primary.traversal_steps, s.primary_rays);
 }
 
+// Tiles on threads change the order of the rays, not their answers: the
+// image and every count are those of one thread.
+TEST(Render, ThreadsGiveTheSameImageAndCounts) {
+  const Mesh mesh = makeTeapot();
+  const TriangleSoup soup(mesh);
+  const Accelerator accelerator = makeAccelerator(soup, AcceleratorChoice());
+  RenderSettings settings;
+  settings.heatmap = Heatmap::tests;
+  RenderResult one = render(mesh, accelerator, Camera::course(256, 256), CourseLighting(), settings);
+  settings.threads = 3;
+  RenderResult three = render(mesh, accelerator, Camera::course(256, 256), CourseLighting(), settings);
+  EXPECT_TRUE(one.image.rgb() == three.image.rgb());
+  EXPECT_TRUE(one.heat == three.heat);
+  EXPECT_EQ(one.statistics.hits, three.statistics.hits);
+  EXPECT_EQ(one.statistics.occluded, three.statistics.occluded);
+  EXPECT_EQ(one.statistics.total().intersection_tests, three.statistics.total().intersection_tests);
+  EXPECT_EQ(one.statistics.total().traversal_steps, three.statistics.total().traversal_steps);
+  EXPECT_EQ(one.statistics.total().leaves_visited, three.statistics.total().leaves_visited);
+}
+
 TEST(Render, UncountedRenderCountsNothing) {
   const Mesh mesh = makeTeapot(4);
   const TriangleSoup soup(mesh);
