@@ -12,7 +12,7 @@ namespace kdtrace {
 struct AcceleratorArguments {
   std::string accel = "fast";
   std::string split, straddle, bounds, traversal;
-  unsigned leaf_size = 0, max_depth = 0;
+  unsigned leaf_size = 0, max_depth = 0, build_threads = 0;
   float traversal_cost = -1, intersection_cost = -1, empty_bonus = -1;
 };
 

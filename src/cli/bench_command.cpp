@@ -88,14 +88,22 @@ nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments&
   const CourseLighting lighting = scene.course_camera ? CourseLighting() : CourseLighting::relativeTo(camera, box);
   const TriangleSoup soup(scene.mesh);
   std::cerr << "bench: " << scene.name << ", " << scene.mesh.triangles.size() << " triangles: building\n";
-  const KdAccelerator engine(soup, buildKdTree(soup, fastOptions()));
+  // A tree per thread count, built with that many threads (the trees are
+  // the same; the build times are not).
+  std::vector<std::unique_ptr<KdAccelerator>> engines;
   std::vector<Measurement> measurements;
-  for (int t : a.threads)
+  for (int t : a.threads) {
+    KdTreeOptions options = fastOptions();
+    options.build_threads = static_cast<unsigned>(t);
+    engines.push_back(std::make_unique<KdAccelerator>(soup, buildKdTree(soup, options)));
+    const KdAccelerator& engine = *engines.back();
     measurements.push_back({"kdtrace fast", "single", t, engine.tree().build_seconds, [&, t] {
                               return traceImage(camera, lighting, size, size, t, [&] {
                                 return SingleRayWorker<EngineQueries<KdAccelerator>>{EngineQueries<KdAccelerator>(engine)};
                               });
                             }});
+  }
+  const KdTree& tree = engines.front()->tree();
 #ifdef KDTRACE_HAVE_EMBREE
   std::vector<std::unique_ptr<EmbreeScene>> embree;
   for (int t : a.threads) {
@@ -123,7 +131,7 @@ nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments&
   result["triangles"] = scene.mesh.triangles.size();
   result["image"] = std::to_string(size) + " x " + std::to_string(size);
   result["camera"] = scene.course_camera ? "course" : "auto";
-  result["tree_bytes_per_triangle"] = double(engine.tree().bytes()) / double(soup.size());
+  result["tree_bytes_per_triangle"] = double(tree.bytes()) / double(soup.size());
   for (const Measurement& m : measurements) {
     const double seconds = median(m.times);
     const double rays = double(size) * size + double(m.counts.hits);
@@ -199,7 +207,9 @@ void scalingStudy(const BenchArguments& a) {
     if (soup.size() <= 7000) engine("brute", BruteForce(soup), 0.0, 1);
     const KdAccelerator classic(soup, buildKdTree(soup, classicOptions()));
     engine("classic", classic, classic.tree().build_seconds, a.runs);
-    const KdAccelerator fast(soup, buildKdTree(soup, fastOptions()));
+    KdTreeOptions fast_options = fastOptions();
+    fast_options.build_threads = 1;
+    const KdAccelerator fast(soup, buildKdTree(soup, fast_options));
     engine("fast", fast, fast.tree().build_seconds, a.runs);
 #ifdef KDTRACE_HAVE_EMBREE
     const EmbreeScene embree(mesh, 1);

@@ -24,6 +24,7 @@ nlohmann::ordered_json configuration(const AcceleratorChoice& choice) {
   c["traversal_cost"] = decimal(kd.traversal_cost);
   c["intersection_cost"] = decimal(kd.intersection_cost);
   c["empty_bonus"] = decimal(kd.empty_bonus);
+  c["build_threads"] = kd.build_threads;
   return c;
 }
 

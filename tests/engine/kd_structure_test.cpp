@@ -3,6 +3,7 @@
 
 #include "accel/kd/kd_builder.h"
 #include "engine/test_scenes.h"
+#include "scene/teapot.h"
 
 #include <gtest/gtest.h>
 
@@ -79,6 +80,40 @@ TEST(KdStructure, ClassicMatchesTheAssignmentsLeafBound) {
       EXPECT_LT(node.leafTriangles().count, 16u);
     }
   EXPECT_GT(leaves, 150u);
+}
+
+// Subtrees built on other threads are appended where one thread writes
+// them: the same tree, node for node.
+TEST(KdStructure, ParallelBuildGivesTheSameTree) {
+  const TriangleSoup soup(makeTeapot(20));
+  for (StraddlePolicy straddle : {StraddlePolicy::node, StraddlePolicy::clip}) {
+    KdTreeOptions options = fastOptions();
+    options.straddle = straddle;
+    options.bounds = ChildBounds::tight;
+    options.build_threads = 1;
+    KdTree one = buildKdTree(soup, options);
+    options.build_threads = 4;
+    KdTree four = buildKdTree(soup, options);
+    ASSERT_EQ(one.nodes.size(), four.nodes.size());
+    for (std::size_t i = 0; i < one.nodes.size(); ++i) {
+      EXPECT_EQ(one.nodes[i].bits, four.nodes[i].bits) << "node " << i;
+      EXPECT_EQ(one.nodes[i].first, four.nodes[i].first) << "node " << i;
+    }
+    EXPECT_EQ(one.triangle_indices, four.triangle_indices);
+    ASSERT_EQ(one.inner_lists.size(), four.inner_lists.size());
+    for (std::size_t i = 0; i < one.inner_lists.size(); ++i) {
+      EXPECT_EQ(one.inner_lists[i].first, four.inner_lists[i].first);
+      EXPECT_EQ(one.inner_lists[i].count, four.inner_lists[i].count);
+    }
+    ASSERT_EQ(one.boxes.size(), four.boxes.size());
+    for (std::size_t i = 0; i < one.boxes.size(); ++i)
+      for (int axis = 0; axis < 3; ++axis) {
+        EXPECT_EQ(one.boxes[i].lo[axis], four.boxes[i].lo[axis]);
+        EXPECT_EQ(one.boxes[i].hi[axis], four.boxes[i].hi[axis]);
+      }
+    EXPECT_EQ(one.leaves, four.leaves);
+    EXPECT_EQ(one.max_depth, four.max_depth);
+  }
 }
 
 TEST(KdStructure, EmptySceneGivesAnEmptyLeaf) {

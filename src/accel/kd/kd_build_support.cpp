@@ -65,6 +65,32 @@ void KdTreeWriter::makeLeaf(std::uint32_t node, const std::vector<KdReference>& 
   tree_.max_depth = std::max(tree_.max_depth, depth);
 }
 
+std::uint32_t KdTreeWriter::appendSubtree(KdTree&& subtree) {
+  const auto base_node = static_cast<std::uint32_t>(tree_.nodes.size());
+  const auto base_reference = static_cast<std::uint32_t>(tree_.triangle_indices.size());
+  for (KdNode node : subtree.nodes) {
+    if (node.isLeaf()) {
+      node.first += base_reference;
+    } else {
+      node.bits += base_node << 2;  // the above child's index
+    }
+    tree_.nodes.push_back(node);
+  }
+  if (!subtree.inner_lists.empty()) {
+    tree_.inner_lists.resize(base_node);
+    for (TriangleRun run : subtree.inner_lists) {
+      if (run.count > 0) run.first += base_reference;
+      tree_.inner_lists.push_back(run);
+    }
+  }
+  tree_.boxes.insert(tree_.boxes.end(), subtree.boxes.begin(), subtree.boxes.end());
+  tree_.triangle_indices.insert(tree_.triangle_indices.end(), subtree.triangle_indices.begin(),
+                                subtree.triangle_indices.end());
+  tree_.leaves += subtree.leaves;
+  tree_.max_depth = std::max(tree_.max_depth, subtree.max_depth);
+  return base_node;
+}
+
 KdTree KdTreeWriter::finish() {
   if (!tree_.inner_lists.empty()) tree_.inner_lists.resize(tree_.nodes.size());
   bool boxes_used = tree_.options.traversal == Traversal::recursive || tree_.options.bounds == ChildBounds::tight;

@@ -48,6 +48,14 @@ public:
   bool withinBudget() const { return tree_.triangle_indices.size() < budget_; }
 
   std::uint32_t nodeCount() const { return static_cast<std::uint32_t>(tree_.nodes.size()); }
+  // Appends a subtree that another writer wrote (on another thread), as if
+  // written here: its nodes follow, their child and triangle indices
+  // shifted. Returns the index of its root.
+  std::uint32_t appendSubtree(KdTree&& subtree);
+
+  // The nodes written so far, every box kept: a subtree for appendSubtree.
+  KdTree subtree() { return std::move(tree_); }
+
   // Drops the node boxes the traversal does not use.
   KdTree finish();
 

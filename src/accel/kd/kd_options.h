@@ -47,6 +47,10 @@ struct KdTreeOptions {
   float intersection_cost = 1.5f;
   float empty_bonus = 0.2f;
 
+  // Threads building subtrees of the SAH tree (0: all cores). The tree is
+  // the same, node for node, whatever the number.
+  unsigned build_threads = 0;
+
   bool usesMailbox() const { return straddle != StraddlePolicy::node; }
 };
 

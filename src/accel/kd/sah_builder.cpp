@@ -12,7 +12,9 @@
 
 #include <algorithm>
 #include <array>
+#include <future>
 #include <limits>
+#include <thread>
 
 namespace kdtrace {
 namespace {
@@ -53,11 +55,16 @@ struct Split {
 
 enum Side : std::uint8_t { kBelow, kAbove, kBoth };
 
+// Subtrees of nodes with fewer triangles are built on the thread at hand:
+// handing them to another costs more than it saves.
+constexpr std::size_t kParallelTriangles = 4096;
+
 class SahBuilder {
 public:
-  SahBuilder(const TriangleSoup& soup, const KdTreeOptions& options)
+  // Forks a thread for the above child at depths below fork_levels.
+  SahBuilder(const TriangleSoup& soup, const KdTreeOptions& options, unsigned fork_levels)
       : soup_(soup), options_(options), writer_(options, soup.size()),
-        depth_limit_(depthLimit(options, soup.size())), side_(soup.size(), kBoth) {}
+        depth_limit_(depthLimit(options, soup.size())), fork_levels_(fork_levels), side_(soup.size(), kBoth) {}
 
   KdTree build() {
     Bounds3 scene_box;
@@ -100,9 +107,23 @@ private:
     std::vector<KdReference> here;
     distribute(events, below_cell, above_cell, below, above, here);
     writer_.setInnerTriangles(node, here);
-    buildChild(below, below_cell, depth);
-    std::uint32_t above_node = writer_.nodeCount();
-    buildChild(above, above_cell, depth);
+    std::uint32_t above_node;
+    if (depth < fork_levels_ && count >= kParallelTriangles) {
+      // The above subtree on a thread of its own, with its own writer and
+      // classification marks, appended once the below subtree is written:
+      // the same layout as one thread writes.
+      auto above_subtree = std::async(std::launch::async, [this, &above, above_cell, depth] {
+        SahBuilder builder(soup_, options_, fork_levels_);
+        builder.buildChild(above, above_cell, depth);
+        return builder.writer_.subtree();
+      });
+      buildChild(below, below_cell, depth);
+      above_node = writer_.appendSubtree(above_subtree.get());
+    } else {
+      buildChild(below, below_cell, depth);
+      above_node = writer_.nodeCount();
+      buildChild(above, above_cell, depth);
+    }
     writer_.makeInner(node, split.axis, split.position, above_node);
   }
 
@@ -224,13 +245,17 @@ private:
   const KdTreeOptions& options_;
   KdTreeWriter writer_;
   unsigned depth_limit_;
+  unsigned fork_levels_;
   std::vector<Side> side_;  // per triangle, valid for the node being split
 };
 
 }  // namespace
 
 KdTree buildSahTree(const TriangleSoup& soup, const KdTreeOptions& options) {
-  return SahBuilder(soup, options).build();
+  unsigned threads = options.build_threads > 0 ? options.build_threads : std::max(1u, std::thread::hardware_concurrency());
+  unsigned fork_levels = 0;
+  while ((1u << fork_levels) < threads) ++fork_levels;
+  return SahBuilder(soup, options, fork_levels).build();
 }
 
 }  // namespace kdtrace
