@@ -140,14 +140,18 @@ private:
     buildNode(events, box, parent_depth + 1);
   }
 
+  // The SAH cost of splitting box at position on axis, with below and
+  // above triangles on the two sides (straddlers counted on both).
   float cost(const Bounds3& box, int axis, float position, std::size_t below, std::size_t above,
              std::size_t count) const {
-    Bounds3 below_box = box, above_box = box;
-    below_box.hi[axis] = position;
-    above_box.lo[axis] = position;
-    float inverse_area = 1 / box.surfaceArea();
-    float p_below = below_box.surfaceArea() * inverse_area;
-    float p_above = above_box.surfaceArea() * inverse_area;
+    // A child's area is 2 (d1 d2 + length (d1 + d2)), d1 and d2 the extents
+    // across the axis.
+    const Vec3 extent = box.extent();
+    const float d1 = extent[(axis + 1) % 3], d2 = extent[(axis + 2) % 3];
+    const float across = d1 * d2, around = d1 + d2;
+    const float inverse_area = 1 / box.surfaceArea();
+    const float p_below = 2 * (across + (position - box.lo[axis]) * around) * inverse_area;
+    const float p_above = 2 * (across + (box.hi[axis] - position) * around) * inverse_area;
     float tests;
     if (options_.straddle == StraddlePolicy::node) {
       // Straddlers stay here and are tested whenever the node is visited.
@@ -211,13 +215,21 @@ private:
     for (const Event& e : events[0])
       if (e.type != kEnd && side_[e.triangle] == kBoth) here.push_back({e.triangle, Bounds3()});
     for (int axis = 0; axis < 3; ++axis) {
+      below[axis].reserve(events[axis].size());
+      above[axis].reserve(events[axis].size());
       for (const Event& e : events[axis]) {
         if (side_[e.triangle] == kBelow) below[axis].push_back(e);
         else if (side_[e.triangle] == kAbove) above[axis].push_back(e);
       }
       std::vector<Event>().swap(events[axis]);
     }
-    if (options_.straddle == StraddlePolicy::node) return;
+    if (options_.straddle == StraddlePolicy::node) {
+      for (int axis = 0; axis < 3; ++axis) {  // give back the reserve
+        below[axis].shrink_to_fit();
+        above[axis].shrink_to_fit();
+      }
+      return;
+    }
     EventLists new_below, new_above;
     for (const KdReference& r : here) {
       Bounds3 whole = soup_.bounds(r.triangle);
