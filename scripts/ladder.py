@@ -47,7 +47,7 @@ def cpu_name():
 
 def measure(arguments, repeat, directory):
     stats = os.path.join(directory, "stats.json")
-    command = [KDTRACE, "render", "--threads", "1", "--repeat", str(repeat), "--stats-json", stats,
+    command = [KDTRACE, "render", "--threads", "1", "--build-threads", "1", "--repeat", str(repeat), "--stats-json", stats,
                "-o", os.path.join(directory, "image.png")] + arguments
     result = subprocess.run(command, capture_output=True, text=True)
     if result.returncode != 0:

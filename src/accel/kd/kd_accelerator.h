@@ -5,8 +5,9 @@
 //    then the node's own list;
 //  - ordered: front to back along the ray, cutting its parameter interval
 //    at each split plane (cells) or with each child's box (tight bounds),
-//    with a stack of the far children; the search ends as soon as the
-//    nearest hit lies before the next node on the stack.
+//    with a stack of the far children; a waiting node that begins beyond
+//    the nearest hit so far is skipped, so the search ends once the hit
+//    lies before every node left.
 // Both return exactly brute force's answer: among hits at the same t the
 // triangle with the highest index wins, as in brute force's loop.
 
