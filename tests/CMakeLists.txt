@@ -8,6 +8,7 @@ add_executable(engine_tests
   engine/bpt_reader_test.cpp
   engine/committed_teapot_test.cpp
   engine/kd_equivalence_test.cpp
+  engine/kd_packet_test.cpp
   engine/kd_structure_test.cpp
   engine/kdtrace_command_test.cpp
   engine/render_test.cpp

@@ -4,6 +4,7 @@
 // run, so that the machine's changing load spreads over all of them, and
 // each figure is the median of the runs.
 
+#include "bench/engine_packet_worker.h"
 #include "bench/engine_queries.h"
 #include "bench/parallel_tracer.h"
 #include "cli/commands.h"
@@ -101,6 +102,9 @@ nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments&
                               return traceImage(camera, lighting, size, size, t, [&] {
                                 return SingleRayWorker<EngineQueries<KdAccelerator>>{EngineQueries<KdAccelerator>(engine)};
                               });
+                            }});
+    measurements.push_back({"kdtrace fast", "packet8", t, engine.tree().build_seconds, [&, t] {
+                              return traceImage(camera, lighting, size, size, t, [&] { return EnginePacketWorker(engine); });
                             }});
   }
   const KdTree& tree = engines.front()->tree();

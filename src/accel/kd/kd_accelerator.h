@@ -24,6 +24,7 @@ public:
   KdAccelerator(const TriangleSoup& soup, KdTree tree) : soup_(soup), tree_(std::move(tree)) {}
 
   const KdTree& tree() const { return tree_; }
+  const TriangleSoup& soup() const { return soup_; }
 
   template <bool Counting>
   QueryContext<Counting> makeContext() const {

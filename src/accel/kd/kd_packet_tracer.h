@@ -1,0 +1,224 @@
+#pragma once
+// Eight rays at a time through a k-d tree of cells with ordered traversal
+// (the fast preset), the course's optimised test on all eight lanes at
+// once (Wald's packet traversal). The rays must agree in the sign of every
+// direction component, so that one order of children suits them all; a
+// packet that disagrees, or has a zero component, drops to single rays.
+//
+// Answers are exactly the single-ray ones (same triangle, same t). No
+// mailbox: a triangle met again in another leaf is tested again, which
+// changes no answer (its t is the same, and ties keep the highest index).
+
+#include "accel/kd/kd_accelerator.h"
+#include "geometry/course_tests.h"
+#include "geometry/optimized_test8.h"
+
+#include <array>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace kdtrace {
+
+struct alignas(32) PacketEntry {
+  __m256 t_enter, t_exit;
+  std::uint32_t node;
+};
+
+class KdPacketTracer {
+public:
+  static constexpr int kWidth = 8;
+
+  explicit KdPacketTracer(const KdAccelerator& accelerator)
+      : accelerator_(accelerator), tree_(accelerator.tree()), soup_(accelerator.soup()),
+        context_(accelerator.makeContext<false>()), stack_(tree_.max_depth + 2) {}
+
+  // Whether the tree is one this tracer walks (cells, ordered); others go
+  // through single rays.
+  bool walksTree() const {
+    return tree_.options.bounds == ChildBounds::cell && tree_.options.traversal == Traversal::ordered &&
+           !tree_.nodes.empty();
+  }
+
+  // found[i]: whether rays[i] hits; hits[i] its nearest hit. Lanes with
+  // active[i] false are left alone.
+  void nearest(const std::array<Ray, kWidth>& rays, const std::array<bool, kWidth>& active,
+               std::array<bool, kWidth>& found, std::array<Hit, kWidth>& hits) {
+    query<false>(rays, active, std::array<float, kWidth>{infinities()}, found, hits);
+  }
+
+  // occluded[i]: whether anything meets rays[i] at 0 <= t <= t_max[i].
+  void occluded(const std::array<Ray, kWidth>& rays, const std::array<bool, kWidth>& active,
+                const std::array<float, kWidth>& t_max, std::array<bool, kWidth>& occluded) {
+    std::array<Hit, kWidth> hits;
+    query<true>(rays, active, t_max, occluded, hits);
+  }
+
+private:
+  static std::array<float, kWidth> infinities() {
+    std::array<float, kWidth> values;
+    values.fill(std::numeric_limits<float>::infinity());
+    return values;
+  }
+
+  static constexpr float kSlack = 1 + 4 * std::numeric_limits<float>::epsilon();
+
+  // One direction sign per axis for all active rays, none zero.
+  static bool coherent(const std::array<Ray, kWidth>& rays, const std::array<bool, kWidth>& active,
+                       std::array<bool, 3>& positive) {
+    bool first = true;
+    for (int i = 0; i < kWidth; ++i) {
+      if (!active[i]) continue;
+      for (int axis = 0; axis < 3; ++axis) {
+        float d = rays[i].direction[axis];
+        if (d == 0 || !std::isfinite(d)) return false;
+        if (first) positive[axis] = d > 0;
+        else if ((d > 0) != positive[axis]) return false;
+      }
+      first = false;
+    }
+    return !first;
+  }
+
+  template <bool AnyHit>
+  void singleRays(const std::array<Ray, kWidth>& rays, const std::array<bool, kWidth>& active,
+                  const std::array<float, kWidth>& t_max, std::array<bool, kWidth>& found,
+                  std::array<Hit, kWidth>& hits) {
+    for (int i = 0; i < kWidth; ++i) {
+      if (!active[i]) continue;
+      found[i] = AnyHit ? accelerator_.occluded<OptimizedTest>(rays[i], t_max[i], context_)
+                        : accelerator_.nearestHit<OptimizedTest>(rays[i], t_max[i], hits[i], context_);
+    }
+  }
+
+  template <bool AnyHit>
+  void query(const std::array<Ray, kWidth>& rays, const std::array<bool, kWidth>& active,
+             const std::array<float, kWidth>& t_max, std::array<bool, kWidth>& found,
+             std::array<Hit, kWidth>& hits) {
+    std::array<bool, 3> positive;
+    if (!walksTree() || !coherent(rays, active, positive)) return singleRays<AnyHit>(rays, active, t_max, found, hits);
+    alignas(32) float ox[kWidth], oy[kWidth], oz[kWidth], dx[kWidth], dy[kWidth], dz[kWidth];
+    alignas(32) float enter[kWidth], exit[kWidth], best[kWidth];
+    for (int i = 0; i < kWidth; ++i) {
+      const Ray& r = rays[active[i] ? i : firstActive(active)];
+      ox[i] = r.origin.x, oy[i] = r.origin.y, oz[i] = r.origin.z;
+      dx[i] = r.direction.x, dy[i] = r.direction.y, dz[i] = r.direction.z;
+      found[i] = active[i] ? false : found[i];
+      best[i] = t_max[i];
+      // The root box per ray, as the single-ray traversal clips it.
+      if (!active[i] || !tree_.boxes[0].intersect(rays[i], t_max[i], enter[i], exit[i])) {
+        enter[i] = std::numeric_limits<float>::infinity();
+        exit[i] = -std::numeric_limits<float>::infinity();
+      }
+    }
+    const Ray8 ray{_mm256_load_ps(ox), _mm256_load_ps(oy), _mm256_load_ps(oz),
+                   _mm256_load_ps(dx), _mm256_load_ps(dy), _mm256_load_ps(dz)};
+    const __m256 origin[3] = {ray.ox, ray.oy, ray.oz};
+    const __m256 one = _mm256_set1_ps(1);
+    const __m256 inverse[3] = {_mm256_div_ps(one, ray.dx), _mm256_div_ps(one, ray.dy), _mm256_div_ps(one, ray.dz)};
+    __m256 t_enter = _mm256_load_ps(enter), t_exit = _mm256_load_ps(exit);
+    __m256 t_best = _mm256_load_ps(best);
+    std::uint32_t node = 0;
+    std::size_t stack_size = 0;
+    const __m256 slack = _mm256_set1_ps(kSlack);
+    const __m256 relative = _mm256_set1_ps(4 * std::numeric_limits<float>::epsilon());
+    const __m256 sign_bit = _mm256_set1_ps(-0.0f);
+    while (true) {
+      // Lanes still looking here: a non-empty interval not beyond their hit.
+      __m256 live = _mm256_and_ps(_mm256_cmp_ps(t_enter, t_exit, _CMP_LE_OQ),
+                                  _mm256_cmp_ps(t_enter, _mm256_mul_ps(t_best, slack), _CMP_LE_OQ));
+      bool descend = _mm256_movemask_ps(live) != 0;
+      while (descend && !tree_.nodes[node].isLeaf()) {
+        const KdNode& n = tree_.nodes[node];
+        const int axis = n.axis();
+        if (!tree_.inner_lists.empty() && tree_.inner_lists[node].count > 0)
+          testTriangles<AnyHit>(tree_.inner_lists[node], ray, live, t_best, found, hits);
+        const __m256 t_split = _mm256_mul_ps(_mm256_sub_ps(_mm256_set1_ps(n.split), origin[axis]), inverse[axis]);
+        const __m256 margin = _mm256_mul_ps(_mm256_andnot_ps(sign_bit, t_split), relative);
+        const __m256 first_exit = _mm256_min_ps(t_exit, _mm256_add_ps(t_split, margin));
+        const __m256 second_enter = _mm256_max_ps(t_enter, _mm256_sub_ps(t_split, margin));
+        const bool in_first = _mm256_movemask_ps(_mm256_and_ps(live, _mm256_cmp_ps(t_enter, first_exit, _CMP_LE_OQ))) != 0;
+        const bool in_second = _mm256_movemask_ps(_mm256_and_ps(live, _mm256_cmp_ps(second_enter, t_exit, _CMP_LE_OQ))) != 0;
+        const std::uint32_t below = node + 1, above = n.aboveChild();
+        const std::uint32_t first = positive[axis] ? below : above, second = positive[axis] ? above : below;
+        if (in_first && in_second) {
+          stack_[stack_size++] = {second_enter, t_exit, second};
+          node = first;
+          t_exit = first_exit;
+        } else if (in_first) {
+          node = first;
+          t_exit = first_exit;
+        } else if (in_second) {
+          node = second;
+          t_enter = second_enter;
+        } else {
+          descend = false;
+        }
+        live = _mm256_and_ps(live, _mm256_cmp_ps(t_enter, t_exit, _CMP_LE_OQ));
+      }
+      if (descend) testTriangles<AnyHit>(tree_.nodes[node].leafTriangles(), ray, live, t_best, found, hits);
+      // The next waiting node with a lane that can still find a nearer hit
+      // (an occluded lane's best is -infinity: it waits for nothing).
+      while (true) {
+        if (stack_size == 0) return;
+        const PacketEntry& entry = stack_[--stack_size];
+        __m256 waiting = _mm256_cmp_ps(entry.t_enter, _mm256_mul_ps(t_best, slack), _CMP_LE_OQ);
+        waiting = _mm256_and_ps(waiting, _mm256_cmp_ps(entry.t_enter, entry.t_exit, _CMP_LE_OQ));
+        if (_mm256_movemask_ps(waiting) == 0) continue;
+        node = entry.node;
+        t_enter = entry.t_enter;
+        t_exit = entry.t_exit;
+        break;
+      }
+    }
+  }
+
+  static int firstActive(const std::array<bool, kWidth>& active) {
+    for (int i = 0; i < kWidth; ++i)
+      if (active[i]) return i;
+    return 0;
+  }
+
+  // Tests the run's triangles on the live lanes, keeping each lane's
+  // nearest hit (any-hit: marking occluded lanes done).
+  template <bool AnyHit>
+  void testTriangles(TriangleRun run, const Ray8& ray, __m256& live, __m256& t_best, std::array<bool, kWidth>& found,
+                     std::array<Hit, kWidth>& hits) {
+    for (std::uint32_t k = run.first; k < run.first + run.count; ++k) {
+      const std::uint32_t triangle = tree_.triangle_indices[k];
+      const auto& c = soup_.corners[triangle];
+      __m256 t, u, v;
+      const __m256 hit = _mm256_and_ps(live, intersectOptimized8(ray, c[0], c[1], c[2], t_best, t, u, v));
+      int mask = _mm256_movemask_ps(hit);
+      if (mask == 0) continue;
+      alignas(32) float ts[kWidth], us[kWidth], vs[kWidth], bests[kWidth];
+      _mm256_store_ps(ts, t);
+      _mm256_store_ps(us, u);
+      _mm256_store_ps(vs, v);
+      _mm256_store_ps(bests, t_best);
+      for (int i = 0; i < kWidth; ++i) {
+        if (!(mask >> i & 1)) continue;
+        if (AnyHit) {
+          found[i] = true;
+          bests[i] = -std::numeric_limits<float>::infinity();  // done: no node can hold a nearer hit
+          continue;
+        }
+        // At equal t brute force ends with the highest index.
+        if (found[i] && ts[i] == bests[i] && triangle < hits[i].triangle) continue;
+        hits[i] = {ts[i], us[i], vs[i], triangle};
+        bests[i] = ts[i];
+        found[i] = true;
+      }
+      t_best = _mm256_load_ps(bests);
+      if (AnyHit) live = _mm256_andnot_ps(hit, live);
+    }
+  }
+
+  const KdAccelerator& accelerator_;
+  const KdTree& tree_;
+  const TriangleSoup& soup_;
+  QueryContext<false> context_;
+  std::vector<PacketEntry> stack_;
+};
+
+}  // namespace kdtrace

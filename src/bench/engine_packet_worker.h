@@ -1,0 +1,44 @@
+#pragma once
+// The engine's packets in the benchmark: a tile in packets of 8 pixels of a
+// column, the shadow rays of a packet's hits as a packet again, as the
+// Embree packet worker does.
+
+#include "accel/kd/kd_packet_tracer.h"
+#include "bench/parallel_tracer.h"
+
+namespace kdtrace {
+
+class EnginePacketWorker {
+public:
+  explicit EnginePacketWorker(const KdAccelerator& accelerator) : tracer_(accelerator) {}
+
+  void traceTile(const Tile& tile, const Camera& camera, const CourseLighting& lighting, ImageCounts& counts) {
+    constexpr int kWidth = KdPacketTracer::kWidth;
+    for (int x = tile.x0; x < tile.x1; ++x) {
+      for (int y0 = tile.y0; y0 < tile.y1; y0 += kWidth) {
+        std::array<Ray, kWidth> rays, shadows;
+        std::array<bool, kWidth> active, found{}, shadowed{};
+        std::array<Hit, kWidth> hits;
+        std::array<float, kWidth> light_end;
+        for (int i = 0; i < kWidth; ++i) {
+          active[i] = y0 + i < tile.y1;
+          rays[i] = camera.primaryRay(x, active[i] ? y0 + i : y0);
+        }
+        tracer_.nearest(rays, active, found, hits);
+        for (int i = 0; i < kWidth; ++i) {
+          found[i] = found[i] && active[i];
+          counts.hits += found[i];
+          shadows[i] = lighting.shadowRay(rays[i], hits[i]);
+          light_end[i] = 1.0f;
+        }
+        tracer_.occluded(shadows, found, light_end, shadowed);
+        for (int i = 0; i < kWidth; ++i) counts.occluded += found[i] && shadowed[i];
+      }
+    }
+  }
+
+private:
+  KdPacketTracer tracer_;
+};
+
+}  // namespace kdtrace
