@@ -125,6 +125,29 @@ TEST_F(KdtraceCommand, BadInputFailsWithOneLineAndNoImage) {
   }
 }
 
+// The benchmark on the small teapot, one run: it traces the course's image
+// (Embree beside it when the build found Embree) and writes its figures.
+TEST_F(KdtraceCommand, BenchReportsEverySystemsFigures) {
+  CommandResult result = run("bench --scenes teapot --runs 1 --threads 1 2 --json bench.json");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  nlohmann::json bench = json("bench.json");
+  ASSERT_EQ(bench["scenes"].size(), 1u);
+  const nlohmann::json& scene = bench["scenes"][0];
+  EXPECT_EQ(scene["triangles"], 6320);
+  int engine_rows = 0;
+  for (const auto& r : scene["results"]) {
+    for (const char* key : {"system", "mode", "threads", "build_seconds", "trace_ms", "mrays_per_second", "hits", "occluded"})
+      EXPECT_TRUE(r.contains(key)) << key;
+    if (r["system"] != "kdtrace fast") continue;
+    ++engine_rows;
+    EXPECT_NEAR(r["hits"].get<double>(), 17367, 10);
+    EXPECT_NEAR(r["occluded"].get<double>(), 977, 10);
+    if (!bench["embree"].is_null()) EXPECT_TRUE(r.contains("ratio_to_embree"));
+  }
+  EXPECT_EQ(engine_rows, 4);  // single rays and packets, 1 and 2 threads
+  EXPECT_NE(result.out.find("teapot: 6320 triangles"), std::string::npos) << result.out;
+}
+
 TEST_F(KdtraceCommand, HelpDocumentsEveryOption) {
   CommandResult result = run("render --help");
   EXPECT_EQ(result.exit_code, 0);
