@@ -8,6 +8,7 @@
 #include "bench/engine_queries.h"
 #include "bench/parallel_tracer.h"
 #include "cli/commands.h"
+#include "cli/median.h"
 #include "cli/output_file.h"
 #include "scene/scene_loader.h"
 #include "scene/teapot.h"
@@ -62,11 +63,6 @@ struct Measurement {
   std::vector<double> times{};
   ImageCounts counts{};
 };
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : (v[v.size() / 2 - 1] + v[v.size() / 2]) / 2;
-}
 
 std::string cpuName() {
   std::ifstream cpuinfo("/proc/cpuinfo");

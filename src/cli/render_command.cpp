@@ -8,6 +8,7 @@
 #include "accel/triangle_soup.h"
 #include "cli/accelerator_options.h"
 #include "cli/commands.h"
+#include "cli/median.h"
 #include "cli/output_file.h"
 #include "cli/progress_bar.h"
 #include "cli/statistics_table.h"
@@ -51,42 +52,63 @@ Bounds3 meshBounds(const Mesh& mesh) {
   return box;
 }
 
-double median(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  std::size_t n = values.size();
-  return n % 2 ? values[n / 2] : (values[n / 2 - 1] + values[n / 2]) / 2;
+// The scene, its camera and its light, as the arguments choose them.
+struct Stage {
+  Mesh mesh;
+  std::string camera_kind;
+  Camera camera;
+  CourseLighting lighting;
+};
+
+Stage stageScene(const RenderArguments& a) {
+  const bool builtin = a.scene.empty();
+  Mesh mesh = builtin ? makeTeapot(a.tessellation) : loadMesh(a.scene);
+  const std::string kind = a.camera.empty() ? (builtin ? "course" : "auto") : a.camera;
+  const Bounds3 box = meshBounds(mesh);
+  if (kind == "course") return {std::move(mesh), kind, Camera::course(a.width, a.height), CourseLighting()};
+  const Camera camera = Camera::framing(box, a.width, a.height);
+  return {std::move(mesh), kind, camera, CourseLighting::relativeTo(camera, box)};
+}
+
+RenderReport reportOf(const RenderArguments& a, const Stage& stage) {
+  RenderReport report;
+  report.scene = a.scene.empty() ? "built-in teapot, N = " + std::to_string(a.tessellation) : a.scene;
+  report.triangles = stage.mesh.triangles.size();
+  report.width = a.width;
+  report.height = a.height;
+  report.camera = stage.camera_kind;
+  report.test = a.test;
+  report.accelerator = finishChoice(a.accelerator);
+  report.repeats = a.repeats;
+  report.threads = a.threads;
+  return report;
+}
+
+// The median time of the uncounted traces.
+double timedTraces(const Stage& stage, const Accelerator& accelerator, RenderSettings settings, int repeats) {
+  settings.counting = false;
+  settings.heatmap = Heatmap::none;
+  std::vector<double> times;
+  for (int i = 0; i < repeats; ++i) {
+    // Once a tile: far too rare to show in the time.
+    ProgressBar progress("timing " + std::to_string(i + 1) + "/" + std::to_string(repeats));
+    settings.progress = progress.callback();
+    times.push_back(render(stage.mesh, accelerator, stage.camera, stage.lighting, settings).statistics.trace_seconds);
+  }
+  return median(times);
 }
 
 void run(const RenderArguments& a) {
   checkImagePath(a.output);
   if (!a.heatmap.empty()) checkImagePath(a.heatmap[1]);
-  const bool builtin = a.scene.empty();
-  Mesh mesh = builtin ? makeTeapot(a.tessellation) : loadMesh(a.scene);
-  const std::string camera_kind = a.camera.empty() ? (builtin ? "course" : "auto") : a.camera;
-  const Bounds3 box = meshBounds(mesh);
-  const Camera camera = camera_kind == "course" ? Camera::course(a.width, a.height)
-                                                : Camera::framing(box, a.width, a.height);
-  const CourseLighting lighting =
-      camera_kind == "course" ? CourseLighting() : CourseLighting::relativeTo(camera, box);
-
-  RenderReport report;
-  report.scene = builtin ? "built-in teapot, N = " + std::to_string(a.tessellation) : a.scene;
-  report.triangles = mesh.triangles.size();
-  report.width = a.width;
-  report.height = a.height;
-  report.camera = camera_kind;
-  report.test = a.test;
-  report.accelerator = finishChoice(a.accelerator);
-  report.repeats = a.repeats;
-  report.threads = a.threads;
-
-  const TriangleSoup soup(mesh);
+  const Stage stage = stageScene(a);
+  RenderReport report = reportOf(a, stage);
+  const TriangleSoup soup(stage.mesh);
   const Accelerator accelerator = makeAccelerator(soup, report.accelerator);
   if (const auto* kd = std::get_if<KdAccelerator>(&accelerator)) {
     report.tree = &kd->tree();
     report.build_seconds = kd->tree().build_seconds;
   }
-
   RenderSettings settings;
   settings.width = a.width;
   settings.height = a.height;
@@ -97,20 +119,10 @@ void run(const RenderArguments& a) {
   {
     ProgressBar progress("counting");
     settings.progress = progress.callback();
-    counted = render(mesh, accelerator, camera, lighting, settings);
+    counted = render(stage.mesh, accelerator, stage.camera, stage.lighting, settings);
   }
-  settings.counting = false;
-  settings.heatmap = Heatmap::none;
-  std::vector<double> times;
-  for (int i = 0; i < a.repeats; ++i) {
-    // Once a tile: far too rare to show in the time.
-    ProgressBar progress("timing " + std::to_string(i + 1) + "/" + std::to_string(a.repeats));
-    settings.progress = progress.callback();
-    times.push_back(render(mesh, accelerator, camera, lighting, settings).statistics.trace_seconds);
-  }
-
   report.statistics = counted.statistics;
-  report.statistics.trace_seconds = median(times);
+  report.statistics.trace_seconds = timedTraces(stage, accelerator, settings, a.repeats);
   writeImage(counted.image, a.output);
   if (!a.heatmap.empty()) writeImage(heatmapImage(counted.heat, a.width, a.height), a.heatmap[1]);
   if (!a.stats_json.empty()) writeFileAtomically(a.stats_json, toJson(report).dump(2) + "\n");

@@ -33,10 +33,6 @@ struct Bounds3 {
     extend(b.hi);
   }
 
-  bool contains(const Vec3& p) const {
-    return lo.x <= p.x && p.x <= hi.x && lo.y <= p.y && p.y <= hi.y && lo.z <= p.z && p.z <= hi.z;
-  }
-
   Vec3 extent() const { return hi - lo; }
 
   float surfaceArea() const {
