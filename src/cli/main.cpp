@@ -10,6 +10,10 @@
 int main(int argc, char** argv) {
   CLI::App app{"kdtrace: a k-d tree ray tracer"};
   app.require_subcommand(1);
+  // Usage errors in one line, like every other error of the command.
+  app.failure_message([](const CLI::App*, const CLI::Error& error) {
+    return std::string("kdtrace: ") + error.what() + " (try --help)\n";
+  });
   kdtrace::addTeapotCommand(app);
   kdtrace::addRenderCommand(app);
   kdtrace::addBenchCommand(app);

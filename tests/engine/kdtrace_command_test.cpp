@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <fstream>
 #include <regex>
 
@@ -121,6 +122,8 @@ TEST_F(KdtraceCommand, BadInputFailsWithOneLineAndNoImage) {
                                 "render --repeat -1", "frobnicate"}) {
     CommandResult result = run(arguments);
     EXPECT_NE(result.exit_code, 0) << arguments;
+    EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1) << result.err;
+    EXPECT_EQ(result.err.rfind("kdtrace: ", 0), 0u) << result.err;
     EXPECT_FALSE(test_support::fileExists(directory + "/kdtrace.png")) << arguments;
   }
 }
