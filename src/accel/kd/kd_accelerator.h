@@ -140,8 +140,15 @@ private:
           if (run.count > 0 && testTriangles<Test, AnyHit>(run, search, nearest, context)) return;
         }
         TraversalEntry far;
-        const int next = Tight ? chooseByBoxes(node, current, ray, search.t_max, far)
-                               : chooseBySplit(node, current, ray, search.inverse_direction, far);
+        int next = Tight ? chooseByBoxes(node, current, ray, search.t_max, far)
+                         : chooseBySplit(node, current, ray, search.inverse_direction, far);
+        // Empty leaves, which the SAH makes to cut off empty space, are
+        // neither visited nor pushed.
+        if (next == 2 && isEmptyLeaf(far.node)) next = 1;
+        if (next >= 1 && isEmptyLeaf(current.node)) {
+          current = far;
+          --next;
+        }
         if (next == 2) context.stack[stack_size++] = far;
         if (next == 0) {
           reached_leaf = false;
@@ -163,6 +170,8 @@ private:
       } while (current.t_enter > search.t_max * kSlack);
     }
   }
+
+  bool isEmptyLeaf(std::uint32_t index) const { return tree_.nodes[index].bits == KdNode::kLeafTag; }
 
   // A few units in the last place: the slab test's rounding must not prune
   // a node that holds a hit at exactly the nearest t (a tie).

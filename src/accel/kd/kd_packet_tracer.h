@@ -137,10 +137,13 @@ private:
         const __m256 margin = _mm256_mul_ps(_mm256_andnot_ps(sign_bit, t_split), relative);
         const __m256 first_exit = _mm256_min_ps(t_exit, _mm256_add_ps(t_split, margin));
         const __m256 second_enter = _mm256_max_ps(t_enter, _mm256_sub_ps(t_split, margin));
-        const bool in_first = _mm256_movemask_ps(_mm256_and_ps(live, _mm256_cmp_ps(t_enter, first_exit, _CMP_LE_OQ))) != 0;
-        const bool in_second = _mm256_movemask_ps(_mm256_and_ps(live, _mm256_cmp_ps(second_enter, t_exit, _CMP_LE_OQ))) != 0;
         const std::uint32_t below = node + 1, above = n.aboveChild();
         const std::uint32_t first = positive[axis] ? below : above, second = positive[axis] ? above : below;
+        // Empty leaves are neither visited nor pushed.
+        const bool in_first = !isEmptyLeaf(first) &&
+            _mm256_movemask_ps(_mm256_and_ps(live, _mm256_cmp_ps(t_enter, first_exit, _CMP_LE_OQ))) != 0;
+        const bool in_second = !isEmptyLeaf(second) &&
+            _mm256_movemask_ps(_mm256_and_ps(live, _mm256_cmp_ps(second_enter, t_exit, _CMP_LE_OQ))) != 0;
         if (in_first && in_second) {
           stack_[stack_size++] = {second_enter, t_exit, second};
           node = first;
@@ -172,6 +175,8 @@ private:
       }
     }
   }
+
+  bool isEmptyLeaf(std::uint32_t index) const { return tree_.nodes[index].bits == KdNode::kLeafTag; }
 
   static int firstActive(const std::array<bool, kWidth>& active) {
     for (int i = 0; i < kWidth; ++i)
