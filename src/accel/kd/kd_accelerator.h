@@ -146,8 +146,10 @@ private:
         // neither visited nor pushed.
         if (next == 2 && isEmptyLeaf(far.node)) next = 1;
         if (next >= 1 && isEmptyLeaf(current.node)) {
-          current = far;
-          --next;
+          // On to the far child, unless it begins beyond the nearest hit.
+          const bool far_waits = next == 2 && !(far.t_enter > search.t_max * kSlack);
+          if (far_waits) current = far;
+          next = far_waits ? 1 : 0;
         }
         if (next == 2) context.stack[stack_size++] = far;
         if (next == 0) {

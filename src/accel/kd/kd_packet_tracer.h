@@ -157,7 +157,9 @@ private:
         } else {
           descend = false;
         }
-        live = _mm256_and_ps(live, _mm256_cmp_ps(t_enter, t_exit, _CMP_LE_OQ));
+        live = _mm256_and_ps(live, _mm256_and_ps(_mm256_cmp_ps(t_enter, t_exit, _CMP_LE_OQ),
+                                                 _mm256_cmp_ps(t_enter, _mm256_mul_ps(t_best, slack), _CMP_LE_OQ)));
+        descend = descend && _mm256_movemask_ps(live) != 0;
       }
       if (descend) testTriangles<AnyHit>(tree_.nodes[node].leafTriangles(), ray, live, t_best, found, hits);
       // The next waiting node with a lane that can still find a nearer hit
