@@ -8,6 +8,11 @@
 
 namespace kdtrace {
 
+// A relative slack of four units in the last place, by which ray intervals
+// are widened wherever rounding must not lose a ray that grazes a box or a
+// split plane, nor a node that holds a hit at exactly the nearest t.
+constexpr float kSlabSlack = 1 + 4 * std::numeric_limits<float>::epsilon();
+
 struct Bounds3 {
   // The empty box: extending it by anything gives that thing's box.
   Vec3 lo{std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity(),
@@ -62,11 +67,10 @@ struct Bounds3 {
 
   // The slab test: the parameter interval [t_enter, t_exit] within
   // [0, t_max] where the ray is inside the box; false when it is empty. The
-  // far end is widened by four units in the last place so that rounding
-  // never loses a ray grazing the box (the classic program's test, to the
-  // bit, so that both count the same intersection tests).
+  // far end is widened by kSlabSlack so that rounding never loses a ray
+  // grazing the box (the classic program's test, to the bit, so that both
+  // count the same intersection tests).
   bool intersect(const Ray& ray, float t_max, float& t_enter, float& t_exit) const {
-    constexpr float slack = 1 + 4 * std::numeric_limits<float>::epsilon();
     t_enter = 0;
     t_exit = t_max;
     for (int axis = 0; axis < 3; ++axis) {
@@ -79,7 +83,7 @@ struct Bounds3 {
       float t_far = (hi[axis] - ray.origin[axis]) / d;
       if (t_near > t_far) std::swap(t_near, t_far);
       t_enter = std::max(t_enter, t_near);
-      t_exit = std::min(t_exit, t_far * slack);
+      t_exit = std::min(t_exit, t_far * kSlabSlack);
       if (!(t_enter <= t_exit)) return false;
     }
     return true;

@@ -23,4 +23,12 @@ struct Hit {
   std::uint32_t triangle = 0;
 };
 
+// Whether a hit of triangle at t replaces the nearest hit so far (at
+// best_t, of best_triangle): at equal t the higher index wins, as brute
+// force's loop over the triangles in order ends with.
+inline bool replacesNearest(bool found, float t, float best_t, std::uint32_t triangle,
+                            std::uint32_t best_triangle) {
+  return !found || t != best_t || triangle > best_triangle;
+}
+
 }  // namespace kdtrace

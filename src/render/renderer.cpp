@@ -28,8 +28,12 @@ void traceTile(const Tile& tile, const Mesh& mesh, const Structure& structure, c
   const float infinity = std::numeric_limits<float>::infinity();
   for (int x = tile.x0; x < tile.x1; ++x) {
     for (int y = tile.y0; y < tile.y1; ++y) {
-      TraceCounts before = state.primary.counter.counts;
-      before += state.shadow.counter.counts;
+      // The pixel's work, for the heatmap only.
+      TraceCounts before;
+      if (!result.heat.empty()) {
+        before = state.primary.counter.counts;
+        before += state.shadow.counter.counts;
+      }
       const Ray ray = camera.primaryRay(x, y);
       Hit hit;
       if (structure.template nearestHit<Test>(ray, infinity, hit, state.primary)) {

@@ -49,7 +49,6 @@ private:
   struct Search {
     typename Test::Prepared prepared;
     float t_max;   // the nearest hit so far, or the ray's end
-    Vec3 inverse_direction;  // for the split planes' t, a product instead of a division
     bool found = false;
   };
 
@@ -57,8 +56,7 @@ private:
   bool query(const Ray& ray, float t_max, Hit& nearest, QueryContext<Counting>& context) const {
     if (tree_.nodes.empty()) return false;
     context.mailbox.nextRay();
-    const Vec3& d = ray.direction;
-    Search<Test> search{Test::prepare(ray), t_max, Vec3(1 / d.x, 1 / d.y, 1 / d.z)};
+    Search<Test> search{Test::prepare(ray), t_max};
     if (tree_.options.traversal == Traversal::recursive) {
       visitRecursively<Test, AnyHit>(0, ray, search, nearest, context);
     } else {
@@ -83,8 +81,7 @@ private:
         search.found = true;
         return true;
       }
-      // At equal t, brute force ends with the highest index.
-      if (search.found && hit.t == search.t_max && triangle < nearest.triangle) continue;
+      if (!replacesNearest(search.found, hit.t, search.t_max, triangle, nearest.triangle)) continue;
       nearest = hit;
       nearest.triangle = triangle;
       search.t_max = hit.t;
@@ -124,8 +121,11 @@ private:
 
   template <typename Test, bool AnyHit, bool Tight, bool Counting>
   void visitBoxesOrCellsInOrder(const Ray& ray, Search<Test>& search, Hit& nearest,
-                    QueryContext<Counting>& context) const {
+                                QueryContext<Counting>& context) const {
     TraversalEntry current{0, 0, 0};
+    // For the split planes' t: a product instead of a division.
+    const Vec3& d = ray.direction;
+    const Vec3 inverse_direction = Tight ? Vec3() : Vec3(1 / d.x, 1 / d.y, 1 / d.z);
     if (!tree_.boxes[0].intersect(ray, search.t_max, current.t_enter, current.t_exit)) return;
     std::size_t stack_size = 0;
     const bool inner_lists = !tree_.inner_lists.empty();
@@ -141,13 +141,13 @@ private:
         }
         TraversalEntry far;
         int next = Tight ? chooseByBoxes(node, current, ray, search.t_max, far)
-                         : chooseBySplit(node, current, ray, search.inverse_direction, far);
+                         : chooseBySplit(node, current, ray, inverse_direction, far);
         // Empty leaves, which the SAH makes to cut off empty space, are
         // neither visited nor pushed.
-        if (next == 2 && isEmptyLeaf(far.node)) next = 1;
-        if (next >= 1 && isEmptyLeaf(current.node)) {
+        if (next == 2 && tree_.isEmptyLeaf(far.node)) next = 1;
+        if (next >= 1 && tree_.isEmptyLeaf(current.node)) {
           // On to the far child, unless it begins beyond the nearest hit.
-          const bool far_waits = next == 2 && !(far.t_enter > search.t_max * kSlack);
+          const bool far_waits = next == 2 && !(far.t_enter > search.t_max * kSlabSlack);
           if (far_waits) current = far;
           next = far_waits ? 1 : 0;
         }
@@ -169,15 +169,9 @@ private:
       do {
         if (stack_size == 0) return;
         current = context.stack[--stack_size];
-      } while (current.t_enter > search.t_max * kSlack);
+      } while (current.t_enter > search.t_max * kSlabSlack);
     }
   }
-
-  bool isEmptyLeaf(std::uint32_t index) const { return tree_.nodes[index].bits == KdNode::kLeafTag; }
-
-  // A few units in the last place: the slab test's rounding must not prune
-  // a node that holds a hit at exactly the nearest t (a tie).
-  static constexpr float kSlack = 1 + 4 * std::numeric_limits<float>::epsilon();
 
   // Cells: the split plane cuts the ray's interval. Returns how many
   // children to visit (0, 1, or 2 with far to be pushed) and moves current
@@ -208,11 +202,11 @@ private:
       return 2;
     }
     const float t_split = (node.split - origin) * inverse_direction[axis];
-    if (t_split > current.t_exit * kSlack || t_split < 0) {
+    if (t_split > current.t_exit * kSlabSlack || t_split < 0) {
       current.node = near_child;
       return 1;
     }
-    if (t_split * kSlack < current.t_enter) {
+    if (t_split * kSlabSlack < current.t_enter) {
       current.node = far_child;
       return 1;
     }
@@ -228,7 +222,7 @@ private:
     const std::uint32_t first = below_first ? current.node + 1 : node.aboveChild();
     const std::uint32_t second = below_first ? node.aboveChild() : current.node + 1;
     TraversalEntry a{first, 0, 0}, b{second, 0, 0};
-    const float t_end = std::min(t_max * kSlack, current.t_exit);
+    const float t_end = std::min(t_max * kSlabSlack, current.t_exit);
     bool hit_a = clipToBox(a, ray, current.t_enter, t_end);
     bool hit_b = clipToBox(b, ray, current.t_enter, t_end);
     if (hit_a && hit_b) {

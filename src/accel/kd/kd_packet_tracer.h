@@ -61,8 +61,6 @@ private:
     return values;
   }
 
-  static constexpr float kSlack = 1 + 4 * std::numeric_limits<float>::epsilon();
-
   // One direction sign per axis for all active rays, none zero.
   static bool coherent(const std::array<Ray, kWidth>& rays, const std::array<bool, kWidth>& active,
                        std::array<bool, 3>& positive) {
@@ -120,7 +118,7 @@ private:
     __m256 t_best = _mm256_load_ps(best);
     std::uint32_t node = 0;
     std::size_t stack_size = 0;
-    const __m256 slack = _mm256_set1_ps(kSlack);
+    const __m256 slack = _mm256_set1_ps(kSlabSlack);
     const __m256 relative = _mm256_set1_ps(4 * std::numeric_limits<float>::epsilon());
     const __m256 sign_bit = _mm256_set1_ps(-0.0f);
     while (true) {
@@ -140,9 +138,9 @@ private:
         const std::uint32_t below = node + 1, above = n.aboveChild();
         const std::uint32_t first = positive[axis] ? below : above, second = positive[axis] ? above : below;
         // Empty leaves are neither visited nor pushed.
-        const bool in_first = !isEmptyLeaf(first) &&
+        const bool in_first = !tree_.isEmptyLeaf(first) &&
             _mm256_movemask_ps(_mm256_and_ps(live, _mm256_cmp_ps(t_enter, first_exit, _CMP_LE_OQ))) != 0;
-        const bool in_second = !isEmptyLeaf(second) &&
+        const bool in_second = !tree_.isEmptyLeaf(second) &&
             _mm256_movemask_ps(_mm256_and_ps(live, _mm256_cmp_ps(second_enter, t_exit, _CMP_LE_OQ))) != 0;
         if (in_first && in_second) {
           stack_[stack_size++] = {second_enter, t_exit, second};
@@ -178,8 +176,6 @@ private:
     }
   }
 
-  bool isEmptyLeaf(std::uint32_t index) const { return tree_.nodes[index].bits == KdNode::kLeafTag; }
-
   static int firstActive(const std::array<bool, kWidth>& active) {
     for (int i = 0; i < kWidth; ++i)
       if (active[i]) return i;
@@ -210,8 +206,7 @@ private:
           bests[i] = -std::numeric_limits<float>::infinity();  // done: no node can hold a nearer hit
           continue;
         }
-        // At equal t brute force ends with the highest index.
-        if (found[i] && ts[i] == bests[i] && triangle < hits[i].triangle) continue;
+        if (!replacesNearest(found[i], ts[i], bests[i], triangle, hits[i].triangle)) continue;
         hits[i] = {ts[i], us[i], vs[i], triangle};
         bests[i] = ts[i];
         found[i] = true;

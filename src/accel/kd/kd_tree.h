@@ -62,6 +62,9 @@ struct KdTree {
   std::size_t leaves = 0;
   double build_seconds = 0;
 
+  // A leaf without triangles: the SAH makes them to cut off empty space.
+  bool isEmptyLeaf(std::uint32_t index) const { return nodes[index].bits == KdNode::kLeafTag; }
+
   // The node's own triangles: a leaf's, or an inner node's straddlers.
   TriangleRun ownTriangles(std::uint32_t index) const {
     const KdNode& node = nodes[index];
