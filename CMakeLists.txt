@@ -9,7 +9,11 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
-set(CMAKE_CXX_FLAGS_RELEASE "-O3 -march=native")
+# The instruction set to build for: this machine's by default; an older one
+# (x86-64-v3, AVX2) to compare with machines without AVX-512, or to run
+# under valgrind, which does not know AVX-512.
+set(KDTRACE_ARCH native CACHE STRING "the -march the engine is built for")
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -march=${KDTRACE_ARCH}")
 
 include(cmake/Dependencies.cmake)
 

@@ -22,6 +22,8 @@ void addAcceleratorOptions(CLI::App& command, AcceleratorArguments& a) {
       ->check(CLI::Range(1u, 1000000u));
   command.add_option("--max-depth", a.max_depth, "depth limit (default: 8 + 1.3 log2 N)")
       ->check(CLI::Range(1u, 1000u));
+  command.add_option("--extra-depth", a.extra_depth, "levels beyond the automatic depth limit (fast: 3)")
+      ->check(CLI::Range(0, 100));
   command.add_option("--build-threads", a.build_threads, "threads building the SAH tree (default: all cores)")
       ->check(CLI::Range(1u, 256u));
   command.add_option("--traversal-cost", a.traversal_cost, "SAH cost of a traversal step (default 1)")
@@ -30,6 +32,10 @@ void addAcceleratorOptions(CLI::App& command, AcceleratorArguments& a) {
       ->check(CLI::PositiveNumber);
   command.add_option("--empty-bonus", a.empty_bonus, "SAH discount for cutting off empty space (default 0.2)")
       ->check(CLI::Range(0.0f, 0.99f));
+  command.add_option("--termination-factor", a.termination_factor,
+                     "SAH: a node becomes a leaf when splitting costs this many times the leaf "
+                     "(default 1; fast: 1.1, which lets leaves hug the surface)")
+      ->check(CLI::Range(0.5f, 10.0f));
 }
 
 AcceleratorChoice finishChoice(const AcceleratorArguments& a) {
@@ -46,10 +52,12 @@ AcceleratorChoice finishChoice(const AcceleratorArguments& a) {
   if (!a.traversal.empty()) kd.traversal = a.traversal == "ordered" ? Traversal::ordered : Traversal::recursive;
   if (a.leaf_size > 0) kd.leaf_size = a.leaf_size;
   if (a.max_depth > 0) kd.max_depth = a.max_depth;
+  if (a.extra_depth >= 0) kd.extra_depth = static_cast<unsigned>(a.extra_depth);
   if (a.build_threads > 0) kd.build_threads = a.build_threads;
   if (a.traversal_cost > 0) kd.traversal_cost = a.traversal_cost;
   if (a.intersection_cost > 0) kd.intersection_cost = a.intersection_cost;
   if (a.empty_bonus >= 0) kd.empty_bonus = a.empty_bonus;
+  if (a.termination_factor > 0) kd.termination_factor = a.termination_factor;
   return choice;
 }
 

@@ -13,7 +13,8 @@ struct AcceleratorArguments {
   std::string accel = "fast";
   std::string split, straddle, bounds, traversal;
   unsigned leaf_size = 0, max_depth = 0, build_threads = 0;
-  float traversal_cost = -1, intersection_cost = -1, empty_bonus = -1;
+  int extra_depth = -1;
+  float traversal_cost = -1, intersection_cost = -1, empty_bonus = -1, termination_factor = -1;
 };
 
 void addAcceleratorOptions(CLI::App& command, AcceleratorArguments& arguments);

@@ -21,9 +21,11 @@ nlohmann::ordered_json configuration(const AcceleratorChoice& choice) {
   c["traversal"] = toString(kd.traversal);
   c["leaf_size"] = kd.leaf_size;
   c["max_depth"] = kd.max_depth;
+  c["extra_depth"] = kd.extra_depth;
   c["traversal_cost"] = decimal(kd.traversal_cost);
   c["intersection_cost"] = decimal(kd.intersection_cost);
   c["empty_bonus"] = decimal(kd.empty_bonus);
+  c["termination_factor"] = decimal(kd.termination_factor);
   c["build_threads"] = kd.build_threads;
   return c;
 }

@@ -3,8 +3,9 @@
 // fused multiply-adds, so every path computes a test identically), the same
 // any-hit answers, on the teapot and on degenerate scenes, for rays from
 // outside, from inside, from split planes and with zero direction
-// components: 24 variants x 3 tests x 6 scenes x 3,000 rays, 1.3 million
-// queries of each kind.
+// components: 26 variants (24 combinations and the fast preset with either
+// bounds) x 3 tests x 6 scenes x 3,000 rays, 1.4 million queries of each
+// kind.
 
 #include "accel/brute_force.h"
 #include "accel/kd/kd_accelerator.h"

@@ -12,11 +12,13 @@
 namespace kdtrace::testing {
 namespace {
 
-// The builders' variants: the traversal does not change a tree.
+// The builders' variants: the traversal does not change a tree, so each
+// is taken once, with the recursive traversal (the fast presets exist only
+// with the ordered one).
 std::vector<KdTreeOptions> builderVariants() {
   std::vector<KdTreeOptions> variants;
   for (const KdTreeOptions& options : allKdVariants())
-    if (options.traversal == Traversal::recursive) variants.push_back(options);
+    if (options.traversal == Traversal::recursive || options.termination_factor != 1) variants.push_back(options);
   return variants;
 }
 
@@ -80,6 +82,36 @@ TEST(KdStructure, ClassicMatchesTheAssignmentsLeafBound) {
       EXPECT_LT(node.leafTriangles().count, 16u);
     }
   EXPECT_GT(leaves, 150u);
+}
+
+// Two triangles meeting along the diagonal of their box: no event plane
+// lies inside it, so the greedy SAH keeps them in one leaf; the middle
+// split that fast's termination factor allows begins to part them.
+TEST(KdStructure, TerminationFactorPartsTrianglesMeetingAlongADiagonal) {
+  TriangleSoup quad;
+  quad.corners = {{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 1)}, {Vec3(0, 0, 0), Vec3(1, 1, 1), Vec3(0, 1, 1)}};
+  KdTreeOptions options = fastOptions();
+  options.termination_factor = 1;
+  KdTree greedy = buildKdTree(quad, options);
+  ASSERT_EQ(greedy.nodes.size(), 1u);
+  EXPECT_EQ(greedy.nodes[0].leafTriangles().count, 2u);
+
+  KdTree refined = buildKdTree(quad, fastOptions());
+  std::size_t single_triangle_leaves = 0;
+  for (const KdNode& node : refined.nodes)
+    single_triangle_leaves += node.isLeaf() && node.leafTriangles().count == 1;
+  EXPECT_GT(single_triangle_leaves, 0u);
+}
+
+// Identical triangles cannot be parted: every split costs more than the
+// leaf, and only a few such splits are made in a row.
+TEST(KdStructure, TerminationFactorStopsOnTrianglesNoPlaneCanPart) {
+  TriangleSoup copies;
+  copies.corners.assign(1000, {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 1)});
+  KdTree tree = buildKdTree(copies, fastOptions());
+  // At most three splits copy them all (besides those cutting off empty space).
+  EXPECT_LE(tree.triangle_indices.size(), 8 * copies.size());
+  EXPECT_LT(tree.nodes.size(), 100u);
 }
 
 // Subtrees built on other threads are appended where one thread writes

@@ -21,11 +21,20 @@ std::vector<KdTreeOptions> allKdVariants() {
           options.leaf_size = split == SplitMethod::sah ? 1 : 16;
           variants.push_back(options);
         }
+  // The fast preset, whose SAH refines beyond the greedy cost, with cell
+  // and with tight bounds.
+  for (ChildBounds bounds : {ChildBounds::cell, ChildBounds::tight}) {
+    KdTreeOptions options = fastOptions();
+    options.bounds = bounds;
+    variants.push_back(options);
+  }
   return variants;
 }
 
 std::string describe(const KdTreeOptions& o) {
-  return toString(o.split) + "/" + toString(o.straddle) + "/" + toString(o.bounds) + "/" + toString(o.traversal);
+  std::string name = toString(o.split) + "/" + toString(o.straddle) + "/" + toString(o.bounds) + "/" + toString(o.traversal);
+  if (o.termination_factor != 1) name += "/termination " + std::to_string(o.termination_factor);
+  return name;
 }
 
 Vec3 randomPoint(std::mt19937& random, const Bounds3& box) {

@@ -31,13 +31,11 @@ unsigned depthLimit(const KdTreeOptions& options, std::size_t triangles) {
   if (options.max_depth > 0) return options.max_depth;
   if (options.split == SplitMethod::middle && options.straddle == StraddlePolicy::node)
     return ~0u;
-  return 8 + static_cast<unsigned>(std::lround(1.3 * std::log2(std::max<std::size_t>(triangles, 1))));
+  return 8 + static_cast<unsigned>(std::lround(1.3 * std::log2(std::max<std::size_t>(triangles, 1)))) +
+         options.extra_depth;
 }
 
-KdTreeWriter::KdTreeWriter(const KdTreeOptions& options, std::size_t triangles)
-    : budget_(std::max<std::size_t>(16 * triangles, 1u << 20)) {
-  tree_.options = options;
-}
+KdTreeWriter::KdTreeWriter(const KdTreeOptions& options) { tree_.options = options; }
 
 std::uint32_t KdTreeWriter::addNode(const Bounds3& box) {
   tree_.nodes.emplace_back();

@@ -6,6 +6,7 @@
 #include "accel/kd/kd_tree.h"
 #include "accel/triangle_soup.h"
 
+#include <algorithm>
 #include <vector>
 
 namespace kdtrace {
@@ -27,13 +28,38 @@ std::vector<KdReference> initialReferences(const TriangleSoup& soup, Bounds3& sc
 Bounds3 boundsInCell(const TriangleSoup& soup, std::uint32_t triangle, const Bounds3& reference,
                      const Bounds3& cell, StraddlePolicy policy);
 
-// The depth limit for N triangles: the options' or 8 + 1.3 log2(N).
+// The depth limit for N triangles: the options' or 8 + 1.3 log2(N) plus
+// the options' extra depth.
 unsigned depthLimit(const KdTreeOptions& options, std::size_t triangles);
+
+// The references a subtree may hold: a guard against input whose triangles
+// all overlap, which would otherwise be copied into both children level
+// after level. The whole tree may hold 16 per triangle (at least a
+// million); a node splits only if its children's references fit its share,
+// and they divide the share in proportion to their references. So the
+// leaves never hold more than the whole, and each node decides from its own
+// figures alone: the tree is the same whichever thread builds which part.
+class ReferenceShare {
+public:
+  static ReferenceShare whole(std::size_t triangles) {
+    return ReferenceShare(std::max(16.0 * static_cast<double>(triangles), double(1u << 20)));
+  }
+  bool fits(std::size_t child_references) const { return static_cast<double>(child_references) <= references_; }
+  // A child's share, for side_references of the children's total.
+  ReferenceShare part(std::size_t side_references, std::size_t child_references) const {
+    if (child_references == 0) return *this;
+    return ReferenceShare(references_ * static_cast<double>(side_references) / static_cast<double>(child_references));
+  }
+
+private:
+  explicit ReferenceShare(double references) : references_(references) {}
+  double references_;
+};
 
 // Writes nodes in depth-first order and keeps the build's figures.
 class KdTreeWriter {
 public:
-  KdTreeWriter(const KdTreeOptions& options, std::size_t triangles);
+  explicit KdTreeWriter(const KdTreeOptions& options);
 
   // Appends a node with its box; its triangles and kind are set later.
   std::uint32_t addNode(const Bounds3& box);
@@ -41,11 +67,6 @@ public:
   void setInnerTriangles(std::uint32_t node, const std::vector<KdReference>& references);
   void makeLeaf(std::uint32_t node, const std::vector<KdReference>& references, unsigned depth);
   void makeInner(std::uint32_t node, int axis, float split, std::uint32_t above_child);
-
-  // False once the tree holds 16 references per triangle (and at least a
-  // million): a guard against input whose triangles all overlap, which
-  // would otherwise be copied into both children level after level.
-  bool withinBudget() const { return tree_.triangle_indices.size() < budget_; }
 
   std::uint32_t nodeCount() const { return static_cast<std::uint32_t>(tree_.nodes.size()); }
   // Appends a subtree that another writer wrote (on another thread), as if
@@ -63,7 +84,6 @@ private:
   TriangleRun appendTriangles(const std::vector<KdReference>& references);
 
   KdTree tree_;
-  std::size_t budget_;
 };
 
 // The box of the references, within the cell.

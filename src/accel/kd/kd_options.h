@@ -38,14 +38,21 @@ struct KdTreeOptions {
   // Nodes with fewer triangles become leaves (middle split; the SAH
   // decides by cost, but never splits fewer than this).
   unsigned leaf_size = 16;
-  // 0: 8 + 1.3 log2(N), as pbrt. The middle split with straddle=node needs
-  // no limit: rounding ends every chain of halvings.
+  // 0: 8 + 1.3 log2(N), as pbrt, plus extra_depth. The middle split with
+  // straddle=node needs no limit: rounding ends every chain of halvings.
   unsigned max_depth = 0;
+  unsigned extra_depth = 0;
   // The SAH's costs: one traversal step, one intersection test, and the
   // discount for a split that cuts off empty space.
   float traversal_cost = 1.0f;
   float intersection_cost = 1.5f;
   float empty_bonus = 0.2f;
+  // A node becomes a leaf when its best split costs termination_factor
+  // times the leaf or more. 1 is the greedy SAH; a little above 1 also
+  // makes splits that cost no more tests but pay off only further down,
+  // such as the first of the two that part triangles meeting along a
+  // diagonal of the cell, so that leaves hug the surface more closely.
+  float termination_factor = 1.0f;
 
   // Threads building subtrees of the SAH tree (0: all cores). The tree is
   // the same, node for node, whatever the number.

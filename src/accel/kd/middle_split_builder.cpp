@@ -10,13 +10,13 @@ namespace {
 class MiddleSplitBuilder {
 public:
   MiddleSplitBuilder(const TriangleSoup& soup, const KdTreeOptions& options)
-      : soup_(soup), options_(options), writer_(options, soup.size()),
+      : soup_(soup), options_(options), writer_(options),
         depth_limit_(depthLimit(options, soup.size())) {}
 
   KdTree build() {
     Bounds3 scene_box;
     std::vector<KdReference> references = initialReferences(soup_, scene_box);
-    buildNode(references, scene_box, 0);
+    buildNode(references, scene_box, 0, ReferenceShare::whole(soup_.size()));
     return writer_.finish();
   }
 
@@ -25,15 +25,14 @@ private:
     std::vector<KdReference> below, above, here;
   };
 
-  void buildNode(std::vector<KdReference>& references, const Bounds3& box, unsigned depth) {
+  void buildNode(std::vector<KdReference>& references, const Bounds3& box, unsigned depth, ReferenceShare share) {
     std::uint32_t node = writer_.addNode(box);
     int axis = box.longestAxis();
     float split = (box.lo[axis] + box.hi[axis]) / 2;
     // Once rounding leaves a half as large as the whole, halving makes no
     // progress (a box a few floating-point steps wide, or infinite).
     bool halves_shrink = box.lo[axis] < split && split < box.hi[axis];
-    if (references.size() < options_.leaf_size || depth >= depth_limit_ || !halves_shrink ||
-        !writer_.withinBudget()) {
+    if (references.size() < options_.leaf_size || depth >= depth_limit_ || !halves_shrink) {
       writer_.makeLeaf(node, references, depth);
       return;
     }
@@ -42,17 +41,20 @@ private:
     above_cell.lo[axis] = split;
     Partition parts = partition(references, axis, split, below_cell, above_cell);
     // Copying every triangle into both children is no progress either.
-    if (parts.below.size() == references.size() && parts.above.size() == references.size()) {
+    const std::size_t below = parts.below.size(), above = parts.above.size();
+    if ((below == references.size() && above == references.size()) || !share.fits(below + above)) {
       writer_.makeLeaf(node, references, depth);
       return;
     }
     std::vector<KdReference>().swap(references);  // the parent's list is no longer needed
     writer_.setInnerTriangles(node, parts.here);
     bool tight = options_.bounds == ChildBounds::tight;
-    buildNode(parts.below, tight ? tightBox(parts.below, below_cell) : below_cell, depth + 1);
-    std::uint32_t above = writer_.nodeCount();
-    buildNode(parts.above, tight ? tightBox(parts.above, above_cell) : above_cell, depth + 1);
-    writer_.makeInner(node, axis, split, above);
+    buildNode(parts.below, tight ? tightBox(parts.below, below_cell) : below_cell, depth + 1,
+              share.part(below, below + above));
+    std::uint32_t above_node = writer_.nodeCount();
+    buildNode(parts.above, tight ? tightBox(parts.above, above_cell) : above_cell, depth + 1,
+              share.part(above, below + above));
+    writer_.makeInner(node, axis, split, above_node);
   }
 
   // With straddle=node, a triangle with a vertex in both closed halves

@@ -51,9 +51,19 @@ struct Split {
   float position = 0;
   bool planar_below = true;  // where triangles lying in the plane go
   float cost = std::numeric_limits<float>::infinity();
+  // Triangles reaching below and above the plane (straddlers on both).
+  std::size_t below = 0, above = 0;
+
+  // Whether it parts the node's triangles, rather than cutting off empty
+  // space or copying them all to both sides.
+  bool parts(std::size_t count) const { return below > 0 && above > 0 && (below < count || above < count); }
 };
 
 enum Side : std::uint8_t { kBelow, kAbove, kBoth };
+
+// Under a termination factor above 1: splits costlier than a leaf allowed
+// on a path since the last that parted triangles.
+constexpr unsigned kCostlySplits = 3;
 
 // Subtrees of nodes with fewer triangles are built on the thread at hand:
 // handing them to another costs more than it saves.
@@ -63,7 +73,7 @@ class SahBuilder {
 public:
   // Forks a thread for the above child at depths below fork_levels.
   SahBuilder(const TriangleSoup& soup, const KdTreeOptions& options, unsigned fork_levels)
-      : soup_(soup), options_(options), writer_(options, soup.size()),
+      : soup_(soup), options_(options), writer_(options),
         depth_limit_(depthLimit(options, soup.size())), fork_levels_(fork_levels), side_(soup.size(), kBoth) {}
 
   KdTree build() {
@@ -71,11 +81,18 @@ public:
     EventLists events;
     for (const KdReference& r : initialReferences(soup_, scene_box)) addEvents(r.triangle, r.bounds, events);
     for (auto& list : events) std::sort(list.begin(), list.end());
-    buildNode(events, scene_box, 0);
+    buildNode(events, scene_box, Lineage{0, 0, ReferenceShare::whole(soup_.size())});
     return writer_.finish();
   }
 
 private:
+  // What a node inherits from the path above it.
+  struct Lineage {
+    unsigned depth;
+    unsigned costly_splits;
+    ReferenceShare share;
+  };
+
   // The node's triangles, each once: those with a start or planar event.
   static std::vector<KdReference> trianglesOf(const std::vector<Event>& events) {
     std::vector<KdReference> triangles;
@@ -89,14 +106,13 @@ private:
                                                   [](const Event& e) { return e.type != kEnd; }));
   }
 
-  void buildNode(EventLists& events, const Bounds3& box, unsigned depth) {
+  void buildNode(EventLists& events, const Bounds3& box, Lineage lineage) {
     std::uint32_t node = writer_.addNode(box);
     std::size_t count = countOf(events[0]);
     Split split;
-    if (count >= options_.leaf_size && depth < depth_limit_ && writer_.withinBudget())
-      split = bestSplit(events, box, count);
-    if (split.axis < 0 || split.cost >= options_.intersection_cost * count) {
-      writer_.makeLeaf(node, trianglesOf(events[0]), depth);
+    if (count >= options_.leaf_size && lineage.depth < depth_limit_) split = bestSplit(events, box, count);
+    if (!worthSplitting(split, count, lineage)) {
+      writer_.makeLeaf(node, trianglesOf(events[0]), lineage.depth);
       return;
     }
     classify(events, split);
@@ -107,27 +123,48 @@ private:
     std::vector<KdReference> here;
     distribute(events, below_cell, above_cell, below, above, here);
     writer_.setInnerTriangles(node, here);
+    const std::size_t below_count = countOf(below[0]), above_count = countOf(above[0]);
+    auto child = [&](std::size_t side_count) {
+      return Lineage{lineage.depth + 1, lineage.costly_splits,
+                     lineage.share.part(side_count, below_count + above_count)};
+    };
     std::uint32_t above_node;
-    if (depth < fork_levels_ && count >= kParallelTriangles) {
+    if (lineage.depth < fork_levels_ && count >= kParallelTriangles) {
       // The above subtree on a thread of its own, with its own writer and
       // classification marks, appended once the below subtree is written:
       // the same layout as one thread writes.
-      auto above_subtree = std::async(std::launch::async, [this, &above, above_cell, depth] {
+      auto above_subtree = std::async(std::launch::async, [this, &above, above_cell, l = child(above_count)] {
         SahBuilder builder(soup_, options_, fork_levels_);
-        builder.buildChild(above, above_cell, depth);
+        builder.buildChild(above, above_cell, l);
         return builder.writer_.subtree();
       });
-      buildChild(below, below_cell, depth);
+      buildChild(below, below_cell, child(below_count));
       above_node = writer_.appendSubtree(above_subtree.get());
     } else {
-      buildChild(below, below_cell, depth);
+      buildChild(below, below_cell, child(below_count));
       above_node = writer_.nodeCount();
-      buildChild(above, above_cell, depth);
+      buildChild(above, above_cell, child(above_count));
     }
     writer_.makeInner(node, split.axis, split.position, above_node);
   }
 
-  void buildChild(EventLists& events, const Bounds3& cell, unsigned parent_depth) {
+  // Whether to split rather than make a leaf. A split that costs more than
+  // the leaf would is made only within the termination factor, and only a
+  // few times on a path before a split that parts triangles, so that
+  // triangles no plane can part (identical ones, say) are not copied level
+  // after level.
+  bool worthSplitting(const Split& split, std::size_t count, Lineage& lineage) const {
+    if (split.axis < 0 || !lineage.share.fits(childReferences(split.below, split.above, count))) return false;
+    const float leaf_cost = options_.intersection_cost * static_cast<float>(count);
+    if (split.cost < leaf_cost) {
+      if (split.parts(count)) lineage.costly_splits = 0;
+      return true;
+    }
+    ++lineage.costly_splits;
+    return split.cost < options_.termination_factor * leaf_cost && lineage.costly_splits <= kCostlySplits;
+  }
+
+  void buildChild(EventLists& events, const Bounds3& cell, Lineage lineage) {
     Bounds3 box = cell;
     if (options_.bounds == ChildBounds::tight) {
       // The events are sorted: each axis's first and last give the box.
@@ -137,7 +174,15 @@ private:
         box.hi[axis] = std::min(cell.hi[axis], events[axis].back().position);
       }
     }
-    buildNode(events, box, parent_depth + 1);
+    buildNode(events, box, lineage);
+  }
+
+  // The references the children hold between them when below and above
+  // triangles lie on their sides (straddlers on both): each straddler
+  // twice, or, with straddle=node, not at all.
+  std::size_t childReferences(std::size_t below, std::size_t above, std::size_t count) const {
+    if (options_.straddle == StraddlePolicy::node) return 2 * count - below - above;
+    return below + above;
   }
 
   // The SAH cost of splitting box at position on axis, with below and
@@ -158,7 +203,13 @@ private:
       float straddling = static_cast<float>(below + above - count);
       tests = straddling + p_below * (below - straddling) + p_above * (above - straddling);
     } else {
-      tests = p_below * below + p_above * above;
+      // A ray through both children tests a straddler once, thanks to the
+      // mailbox. Of the rays through the node, a fraction p_below + p_above
+      // - 1 crosses both children (for convex cells, by Crofton's formula:
+      // each child is hit with probability proportional to its area, and
+      // every ray through the node hits one or both).
+      float straddling = static_cast<float>(below + above - count);
+      tests = p_below * below + p_above * above - (p_below + p_above - 1) * straddling;
     }
     float bonus = (below == 0 || above == 0) ? 1 - options_.empty_bonus : 1;
     return bonus * (options_.traversal_cost + options_.intersection_cost * tests);
@@ -183,12 +234,35 @@ private:
           float planar_below = cost(box, axis, position, below + planar, above, count);
           float planar_above = cost(box, axis, position, below, above + planar, count);
           float c = std::min(planar_below, planar_above);
-          if (c < best.cost) best = {axis, position, planar_below <= planar_above, c};
+          if (c < best.cost) {
+            const bool below_side = planar_below <= planar_above;
+            best = {axis, position, below_side, c, below + (below_side ? planar : 0),
+                    above + (below_side ? 0 : planar)};
+          }
         }
         below += starting + planar;
       }
     }
+    if (count > 1) considerMiddle(events, box, count, best);
     return best;
+  }
+
+  // Event planes lie where the triangles' (clipped) boxes begin and end. In
+  // a cell whose triangles all span it, such as two meeting along its
+  // diagonal, none lies inside; the middle of the longest axis is then the
+  // split that begins to part them.
+  void considerMiddle(const EventLists& events, const Bounds3& box, std::size_t count, Split& best) const {
+    const int axis = box.longestAxis();
+    const float position = 0.5f * (box.lo[axis] + box.hi[axis]);
+    if (!(box.lo[axis] < position && position < box.hi[axis])) return;
+    // Sides as classify() assigns them, triangles lying in the plane below.
+    std::size_t below = 0, above = 0;
+    for (const Event& e : events[axis]) {
+      if ((e.type == kStart && e.position < position) || (e.type == kPlanar && e.position <= position)) ++below;
+      if (e.type != kStart && e.position > position) ++above;
+    }
+    const float c = cost(box, axis, position, below, above, count);
+    if (c < best.cost) best = {axis, position, true, c, below, above};
   }
 
   void classify(const EventLists& events, const Split& split) {
