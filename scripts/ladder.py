@@ -35,6 +35,10 @@ STEPS = [
                              "--straddle", "clip", "--split", "sah", "--leaf-size", "1"]),
     ("fast", ["--accel", "fast"]),
 ]
+# fast's refinement beyond the greedy SAH, taken away again: what the
+# target of 3 tests per hit costs in trace time.
+TRADE_OFF = ("fast, greedy SAH (termination factor 1, no extra depth)",
+             ["--accel", "fast", "--termination-factor", "1", "--extra-depth", "0"])
 
 
 def cpu_name():
@@ -58,19 +62,22 @@ def measure(arguments, repeat, directory):
 
 def table(rows):
     brute_ms = rows[0][1]["trace_seconds"] * 1000
-    lines = ["| step | intersection tests | tests per ray | steps per ray | build ms | trace ms | speed-up |",
-             "|---|---:|---:|---:|---:|---:|---:|"]
+    lines = ["| step | intersection tests | tests per ray | tests per hit | steps per ray | tree KiB | build ms | "
+             "trace ms | speed-up |",
+             "|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for name, s in rows:
         rays = s["primary_rays"] + s["shadow_rays"]
+        hits = s["hits"] + s["occluded"]
         trace_ms = s["trace_seconds"] * 1000
-        lines.append("| %s | %s | %.2f | %.2f | %.1f | %.1f | %.0fx |" % (
+        lines.append("| %s | %s | %.2f | %.2f | %.2f | %s | %.1f | %.1f | %.0fx |" % (
             name, "{:,}".format(s["intersection_tests"]), s["intersection_tests"] / rays,
-            s["traversal_steps"] / rays, s["build_seconds"] * 1000, trace_ms, brute_ms / trace_ms))
-    hits = rows[-1][1]["hits"] + rows[-1][1]["occluded"]
-    lines += ["", "Tests per ray count primary and shadow rays together; fast needs %.2f tests per hit or "
-              "occluded shadow ray (%s tests for %s)." % (
-                  rows[-1][1]["intersection_tests"] / hits, "{:,}".format(rows[-1][1]["intersection_tests"]),
-                  "{:,}".format(hits))]
+            s["intersection_tests"] / hits, s["traversal_steps"] / rays, "{:,}".format(s["tree_bytes"] // 1024),
+            s["build_seconds"] * 1000, trace_ms, brute_ms / trace_ms))
+    fast = dict(rows)["fast"]
+    lines += ["", "Tests per ray count primary and shadow rays together; tests per hit divide them by the hits "
+              "and occluded shadow rays (%s), the target's measure: fast needs %.2f (target: at most 3)." % (
+                  "{:,}".format(fast["hits"] + fast["occluded"]),
+                  fast["intersection_tests"] / (fast["hits"] + fast["occluded"]))]
     return "\n".join(lines)
 
 
@@ -84,7 +91,7 @@ def main():
         sys.exit("ladder.py: build/kdtrace is missing: run scripts/setup first")
     with tempfile.TemporaryDirectory() as directory:
         rows = []
-        for name, options in STEPS:
+        for name, options in STEPS + [TRADE_OFF]:
             repeat = 3 if "brute" in options else arguments.repeat
             rows.append((name, measure(options, repeat, directory)))
             print("measured: " + name, file=sys.stderr)
