@@ -180,28 +180,14 @@ private:
   int chooseBySplit(const KdNode& node, TraversalEntry& current, const Ray& ray, const Vec3& inverse_direction,
                     TraversalEntry& far) const {
     const int axis = node.axis();
-    const float origin = ray.origin[axis], direction = ray.direction[axis];
-    const std::uint32_t below = current.node + 1, above = node.aboveChild();
-    if (direction == 0) {
-      if (origin != node.split) {
-        current.node = origin < node.split ? below : above;
-        return 1;
-      }
-      far = {above, current.t_enter, current.t_exit};
-      current.node = below;
-      return 2;
-    }
-    const bool below_first = origin < node.split || (origin == node.split && direction < 0);
-    const std::uint32_t near_child = below_first ? below : above;
-    const std::uint32_t far_child = below_first ? above : below;
-    if (origin == node.split) {
-      // Starting on the plane: the ray enters the near side at once, but a
-      // triangle lying in the plane (stored on one side) may hold its hit at t = 0.
-      far = {far_child, current.t_enter, current.t_enter};
-      current.node = near_child;
-      return 2;
-    }
+    const float origin = ray.origin[axis];
+    if (origin == node.split) return chooseFromPlane(node, current, ray.direction[axis], far);
+    // A zero direction component gives an infinite t_split, on the side
+    // the ray never reaches.
     const float t_split = (node.split - origin) * inverse_direction[axis];
+    const bool below_first = origin < node.split;
+    const std::uint32_t near_child = below_first ? current.node + 1 : node.aboveChild();
+    const std::uint32_t far_child = below_first ? node.aboveChild() : current.node + 1;
     if (t_split > current.t_exit * kSlabSlack || t_split < 0) {
       current.node = near_child;
       return 1;
@@ -212,6 +198,21 @@ private:
     }
     far = {far_child, std::min(t_split, current.t_exit), current.t_exit};
     current = {near_child, current.t_enter, std::max(t_split, current.t_enter)};
+    return 2;
+  }
+
+  // A ray starting on the split plane: it enters the side its direction
+  // points to at once (both, running in the plane), but a triangle lying in
+  // the plane (stored on one side) may hold its hit at t = 0.
+  static int chooseFromPlane(const KdNode& node, TraversalEntry& current, float direction, TraversalEntry& far) {
+    const std::uint32_t below = current.node + 1, above = node.aboveChild();
+    if (direction == 0) {
+      far = {above, current.t_enter, current.t_exit};
+      current.node = below;
+      return 2;
+    }
+    far = {direction < 0 ? above : below, current.t_enter, current.t_enter};
+    current.node = direction < 0 ? below : above;
     return 2;
   }
 
