@@ -1,5 +1,5 @@
-// kdtrace bench: the engine's fastest configuration against Embree on the
-// same scenes, camera and rays. Every image is the course's: one primary ray
+// kdtrace bench: the engine's quickest k-d tree (unless the options say
+// otherwise) against Embree on the same scenes, camera and rays. Every image is the course's: one primary ray
 // per pixel and one shadow ray per hit. The systems take turns run after
 // run, so that the machine's changing load spreads over all of them, and
 // each figure is the median of the runs.
@@ -7,9 +7,11 @@
 #include "bench/engine_packet_worker.h"
 #include "bench/engine_queries.h"
 #include "bench/parallel_tracer.h"
+#include "cli/accelerator_options.h"
 #include "cli/commands.h"
 #include "cli/median.h"
 #include "cli/output_file.h"
+#include "cli/statistics_table.h"
 #include "scene/scene_loader.h"
 #include "scene/teapot.h"
 #ifdef KDTRACE_HAVE_EMBREE
@@ -30,6 +32,17 @@
 namespace kdtrace {
 namespace {
 
+// fast without its refinement beyond the greedy SAH: twice fast's tests on
+// the course scene, but the quickest trace measured (fast's deeper tree
+// costs some 25 % more trace time).
+AcceleratorArguments quickestTrace() {
+  AcceleratorArguments a;
+  a.accel = "fast";
+  a.termination_factor = 1;
+  a.extra_depth = 0;
+  return a;
+}
+
 struct BenchArguments {
   std::vector<std::string> scenes = {"teapot", "teapot-100k", "teapot-1.6m", "dragon"};
   std::string dragon = "build/data/dragon_vrip.ply.gz";
@@ -37,6 +50,8 @@ struct BenchArguments {
   int runs = 5;
   std::string json;
   std::string scaling;  // CSV of the scaling study instead of the scenes
+  AcceleratorArguments accelerator = quickestTrace();
+  AcceleratorChoice choice;  // from accelerator, once parsed
 };
 
 struct BenchScene {
@@ -89,17 +104,18 @@ nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments&
   // the same; the build times are not).
   std::vector<std::unique_ptr<KdAccelerator>> engines;
   std::vector<Measurement> measurements;
+  const std::string engine_name = "kdtrace";
   for (int t : a.threads) {
-    KdTreeOptions options = fastOptions();
+    KdTreeOptions options = a.choice.kd;
     options.build_threads = static_cast<unsigned>(t);
     engines.push_back(std::make_unique<KdAccelerator>(soup, buildKdTree(soup, options)));
     const KdAccelerator& engine = *engines.back();
-    measurements.push_back({"kdtrace fast", "single", t, engine.tree().build_seconds, [&, t] {
+    measurements.push_back({engine_name, "single", t, engine.tree().build_seconds, [&, t] {
                               return traceImage(camera, lighting, size, size, t, [&] {
                                 return SingleRayWorker<EngineQueries<KdAccelerator>>{EngineQueries<KdAccelerator>(engine)};
                               });
                             }});
-    measurements.push_back({"kdtrace fast", "packet8", t, engine.tree().build_seconds, [&, t] {
+    measurements.push_back({engine_name, "packet8", t, engine.tree().build_seconds, [&, t] {
                               return traceImage(camera, lighting, size, size, t, [&] { return EnginePacketWorker(engine); });
                             }});
   }
@@ -207,10 +223,10 @@ void scalingStudy(const BenchArguments& a) {
     if (soup.size() <= 7000) engine("brute", BruteForce(soup), 0.0, 1);
     const KdAccelerator classic(soup, buildKdTree(soup, classicOptions()));
     engine("classic", classic, classic.tree().build_seconds, a.runs);
-    KdTreeOptions fast_options = fastOptions();
-    fast_options.build_threads = 1;
-    const KdAccelerator fast(soup, buildKdTree(soup, fast_options));
-    engine("fast", fast, fast.tree().build_seconds, a.runs);
+    KdTreeOptions engine_options = a.choice.kd;
+    engine_options.build_threads = 1;
+    const KdAccelerator fast(soup, buildKdTree(soup, engine_options));
+    engine(a.choice.name.c_str(), fast, fast.tree().build_seconds, a.runs);
 #ifdef KDTRACE_HAVE_EMBREE
     const EmbreeScene embree(mesh, 1);
     ImageCounts counts;
@@ -233,14 +249,15 @@ void run(const BenchArguments& a) {
   all["cpu"] = cpuName();
   all["cores"] = std::thread::hardware_concurrency();
   all["runs"] = a.runs;
+  all["accelerator"] = configuration(a.choice);
 #ifdef KDTRACE_HAVE_EMBREE
   all["embree"] = RTC_VERSION_STRING;
 #else
   all["embree"] = nullptr;
   std::cerr << "bench: built without Embree (install libembree-dev and rebuild): the engine alone\n";
 #endif
-  std::printf("kdtrace bench on %s, %u cores; medians of %d runs\n", all["cpu"].get<std::string>().c_str(),
-              all["cores"].get<unsigned>(), a.runs);
+  std::printf("kdtrace bench on %s, %u cores; medians of %d runs; kdtrace %s: %s\n", all["cpu"].get<std::string>().c_str(),
+              all["cores"].get<unsigned>(), a.runs, a.choice.name.c_str(), all["accelerator"].dump().c_str());
   for (const std::string& name : a.scenes) {
     nlohmann::ordered_json scene = benchScene(loadBenchScene(name, a), a);
     printScene(scene);
@@ -255,7 +272,9 @@ void run(const BenchArguments& a) {
 void addBenchCommand(CLI::App& app) {
   auto a = std::make_shared<BenchArguments>();
   CLI::App* command = app.add_subcommand(
-      "bench", "Trace the same images through kdtrace's fastest tree and through Embree, and compare");
+      "bench",
+      "Trace the same images through a kdtrace tree (default: fast with --termination-factor 1 --extra-depth 0, "
+      "the quickest trace measured) and through Embree, and compare");
   command->add_option("--scenes", a->scenes, "teapot, teapot-100k, teapot-1.6m, dragon, or OBJ/PLY files")
       ->capture_default_str();
   command->add_option("--dragon", a->dragon, "the Stanford dragon (scripts/bench fetches it)")->capture_default_str();
@@ -266,7 +285,12 @@ void addBenchCommand(CLI::App& app) {
   command->add_option("--json", a->json, "also write the results as JSON");
   command->add_option("--scaling", a->scaling,
                       "instead: the scaling study (teapots of 1,000 to 1.6 million triangles) as CSV");
-  setAction(command, [a] { run(*a); });
+  addAcceleratorOptions(*command, a->accelerator);
+  setAction(command, [a] {
+    a->choice = finishChoice(a->accelerator);
+    if (a->choice.isBruteForce()) throw std::invalid_argument("bench: --accel brute is not a k-d tree; use classic, fast or kd");
+    run(*a);
+  });
 }
 
 }  // namespace kdtrace

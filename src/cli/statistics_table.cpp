@@ -10,6 +10,20 @@ namespace {
 // A float option as the user wrote it (0.2, not 0.20000000298023224).
 double decimal(float value) { return std::round(double(value) * 1e6) / 1e6; }
 
+std::string grouped(std::uint64_t value) {
+  std::string digits = std::to_string(value);
+  for (int i = static_cast<int>(digits.size()) - 3; i > 0; i -= 3) digits.insert(i, ",");
+  return digits;
+}
+
+std::string fixed(double value, int decimals) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.*f", decimals, value);
+  return text;
+}
+
+}  // namespace
+
 nlohmann::ordered_json configuration(const AcceleratorChoice& choice) {
   nlohmann::ordered_json c;
   c["name"] = choice.name;
@@ -29,20 +43,6 @@ nlohmann::ordered_json configuration(const AcceleratorChoice& choice) {
   c["build_threads"] = kd.build_threads;
   return c;
 }
-
-std::string grouped(std::uint64_t value) {
-  std::string digits = std::to_string(value);
-  for (int i = static_cast<int>(digits.size()) - 3; i > 0; i -= 3) digits.insert(i, ",");
-  return digits;
-}
-
-std::string fixed(double value, int decimals) {
-  char text[64];
-  std::snprintf(text, sizeof text, "%.*f", decimals, value);
-  return text;
-}
-
-}  // namespace
 
 nlohmann::ordered_json toJson(const RenderReport& r) {
   const RenderStatistics& s = r.statistics;

@@ -26,6 +26,9 @@ struct RenderReport {
   RenderStatistics statistics;  // trace_seconds: the median of the repeats
 };
 
+// The accelerator's whole configuration, as JSON.
+nlohmann::ordered_json configuration(const AcceleratorChoice& choice);
+
 nlohmann::ordered_json toJson(const RenderReport& report);
 
 // The table: one figure a line, integers with thousands separators.

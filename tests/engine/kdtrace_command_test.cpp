@@ -141,7 +141,7 @@ TEST_F(KdtraceCommand, BenchReportsEverySystemsFigures) {
   for (const auto& r : scene["results"]) {
     for (const char* key : {"system", "mode", "threads", "build_seconds", "trace_ms", "mrays_per_second", "hits", "occluded"})
       EXPECT_TRUE(r.contains(key)) << key;
-    if (r["system"] != "kdtrace fast") continue;
+    if (r["system"] != "kdtrace") continue;
     ++engine_rows;
     EXPECT_NEAR(r["hits"].get<double>(), 17367, 10);
     EXPECT_NEAR(r["occluded"].get<double>(), 977, 10);
@@ -149,6 +149,20 @@ TEST_F(KdtraceCommand, BenchReportsEverySystemsFigures) {
   }
   EXPECT_EQ(engine_rows, 4);  // single rays and packets, 1 and 2 threads
   EXPECT_NE(result.out.find("teapot: 6320 triangles"), std::string::npos) << result.out;
+  // By default fast without its refinement beyond the greedy SAH.
+  EXPECT_EQ(bench["accelerator"]["name"], "fast");
+  EXPECT_FLOAT_EQ(bench["accelerator"]["termination_factor"].get<float>(), 1.0f);
+  EXPECT_EQ(bench["accelerator"]["extra_depth"], 0);
+}
+
+TEST_F(KdtraceCommand, BenchTakesTheTreesOptionsButNotBruteForce) {
+  CommandResult refined = run("bench --scenes teapot --runs 1 --threads 1 --termination-factor 1.1 --extra-depth 3 "
+                              "--json bench.json");
+  ASSERT_EQ(refined.exit_code, 0) << refined.err;
+  EXPECT_FLOAT_EQ(json("bench.json")["accelerator"]["termination_factor"].get<float>(), 1.1f);
+  CommandResult brute = run("bench --scenes teapot --accel brute");
+  EXPECT_NE(brute.exit_code, 0);
+  EXPECT_NE(brute.err.find("not a k-d tree"), std::string::npos) << brute.err;
 }
 
 TEST_F(KdtraceCommand, HelpDocumentsEveryOption) {
@@ -156,7 +170,8 @@ TEST_F(KdtraceCommand, HelpDocumentsEveryOption) {
   EXPECT_EQ(result.exit_code, 0);
   for (const char* option : {"--width", "--height", "--accel", "--split", "--straddle", "--bounds", "--traversal",
                              "--leaf-size", "--max-depth", "--traversal-cost", "--intersection-cost", "--empty-bonus",
-                             "--camera", "--test", "--out", "--stats-json", "--repeat", "--heatmap", "--tess"})
+                             "--camera", "--test", "--out", "--stats-json", "--repeat", "--heatmap", "--tess",
+                             "--termination-factor", "--extra-depth"})
     EXPECT_NE(result.out.find(option), std::string::npos) << option;
 }
 
