@@ -22,7 +22,7 @@ void addAcceleratorOptions(CLI::App& command, AcceleratorArguments& a) {
       ->check(CLI::Range(1u, 1000000u));
   command.add_option("--max-depth", a.max_depth, "depth limit (default: 8 + 1.3 log2 N)")
       ->check(CLI::Range(1u, 1000u));
-  command.add_option("--extra-depth", a.extra_depth, "levels beyond the automatic depth limit (fast: 3)")
+  command.add_option("--extra-depth", a.extra_depth, "levels beyond the automatic depth limit (fast: 4)")
       ->check(CLI::Range(0, 100));
   command.add_option("--build-threads", a.build_threads, "threads building the SAH tree (default: all cores)")
       ->check(CLI::Range(1u, 256u));
@@ -34,7 +34,7 @@ void addAcceleratorOptions(CLI::App& command, AcceleratorArguments& a) {
       ->check(CLI::Range(0.0f, 0.99f));
   command.add_option("--termination-factor", a.termination_factor,
                      "SAH: a node becomes a leaf when splitting costs this many times the leaf "
-                     "(default 1; fast: 1.1, which lets leaves hug the surface)")
+                     "(default 1; fast: 1.3, which lets leaves hug the surface)")
       ->check(CLI::Range(0.5f, 10.0f));
 }
 

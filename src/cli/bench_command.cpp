@@ -32,9 +32,9 @@
 namespace kdtrace {
 namespace {
 
-// fast without its refinement beyond the greedy SAH: twice fast's tests on
-// the course scene, but the quickest trace measured (fast's deeper tree
-// costs some 25 % more trace time).
+// fast without its refinement beyond the greedy SAH: nearly twice fast's
+// tests on the course scene, but the quickest trace measured (fast's
+// deeper tree costs some 15 to 25 % more trace time).
 AcceleratorArguments quickestTrace() {
   AcceleratorArguments a;
   a.accel = "fast";

@@ -89,7 +89,8 @@ TEST(KdStructure, ClassicMatchesTheAssignmentsLeafBound) {
 // split that fast's termination factor allows begins to part them.
 TEST(KdStructure, TerminationFactorPartsTrianglesMeetingAlongADiagonal) {
   TriangleSoup quad;
-  quad.corners = {{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 1)}, {Vec3(0, 0, 0), Vec3(1, 1, 1), Vec3(0, 1, 1)}};
+  // A quad of a surface, slightly tilted, cut along its diagonal.
+  quad.corners = {{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0.1f)}, {Vec3(0, 0, 0), Vec3(1, 1, 0.1f), Vec3(0, 1, 0.1f)}};
   KdTreeOptions options = fastOptions();
   options.termination_factor = 1;
   KdTree greedy = buildKdTree(quad, options);
@@ -109,9 +110,9 @@ TEST(KdStructure, TerminationFactorStopsOnTrianglesNoPlaneCanPart) {
   TriangleSoup copies;
   copies.corners.assign(1000, {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 1)});
   KdTree tree = buildKdTree(copies, fastOptions());
-  // At most three splits copy them all (besides those cutting off empty space).
-  EXPECT_LE(tree.triangle_indices.size(), 8 * copies.size());
-  EXPECT_LT(tree.nodes.size(), 100u);
+  // At most six splits copy them all (besides those cutting off empty space).
+  EXPECT_LE(tree.triangle_indices.size(), 64 * copies.size());
+  EXPECT_LT(tree.nodes.size(), 1000u);
 }
 
 // Subtrees built on other threads are appended where one thread writes

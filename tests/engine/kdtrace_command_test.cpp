@@ -156,10 +156,10 @@ TEST_F(KdtraceCommand, BenchReportsEverySystemsFigures) {
 }
 
 TEST_F(KdtraceCommand, BenchTakesTheTreesOptionsButNotBruteForce) {
-  CommandResult refined = run("bench --scenes teapot --runs 1 --threads 1 --termination-factor 1.1 --extra-depth 3 "
+  CommandResult refined = run("bench --scenes teapot --runs 1 --threads 1 --termination-factor 1.3 --extra-depth 4 "
                               "--json bench.json");
   ASSERT_EQ(refined.exit_code, 0) << refined.err;
-  EXPECT_FLOAT_EQ(json("bench.json")["accelerator"]["termination_factor"].get<float>(), 1.1f);
+  EXPECT_FLOAT_EQ(json("bench.json")["accelerator"]["termination_factor"].get<float>(), 1.3f);
   CommandResult brute = run("bench --scenes teapot --accel brute");
   EXPECT_NE(brute.exit_code, 0);
   EXPECT_NE(brute.err.find("not a k-d tree"), std::string::npos) << brute.err;

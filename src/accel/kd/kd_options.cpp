@@ -15,10 +15,10 @@ KdTreeOptions fastOptions() {
   // tests of the default 1.5 (139,000 to 93,000) at the same trace time.
   options.intersection_cost = 20;
   // Leaves hugging the surface: on the course scene the tests fall from
-  // 5.1 to 2.7 per hit or occluded shadow ray (93,106 to 50,284), for 23 %
-  // more traversal steps and five times the nodes.
-  options.termination_factor = 1.1f;
-  options.extra_depth = 3;
+  // 5.1 to 2.8 per hit or occluded shadow ray, for 23 % more traversal
+  // steps and five times the nodes.
+  options.termination_factor = 1.3f;
+  options.extra_depth = 4;
   return options;
 }
 

@@ -63,7 +63,7 @@ enum Side : std::uint8_t { kBelow, kAbove, kBoth };
 
 // Under a termination factor above 1: splits costlier than a leaf allowed
 // on a path since the last that parted triangles.
-constexpr unsigned kCostlySplits = 3;
+constexpr unsigned kCostlySplits = 6;
 
 // Subtrees of nodes with fewer triangles are built on the thread at hand:
 // handing them to another costs more than it saves.
@@ -203,13 +203,7 @@ private:
       float straddling = static_cast<float>(below + above - count);
       tests = straddling + p_below * (below - straddling) + p_above * (above - straddling);
     } else {
-      // A ray through both children tests a straddler once, thanks to the
-      // mailbox. Of the rays through the node, a fraction p_below + p_above
-      // - 1 crosses both children (for convex cells, by Crofton's formula:
-      // each child is hit with probability proportional to its area, and
-      // every ray through the node hits one or both).
-      float straddling = static_cast<float>(below + above - count);
-      tests = p_below * below + p_above * above - (p_below + p_above - 1) * straddling;
+      tests = p_below * below + p_above * above;
     }
     float bonus = (below == 0 || above == 0) ? 1 - options_.empty_bonus : 1;
     return bonus * (options_.traversal_cost + options_.intersection_cost * tests);
