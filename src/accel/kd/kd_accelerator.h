@@ -177,7 +177,7 @@ private:
   // children to visit (0, 1, or 2 with far to be pushed) and moves current
   // to the first of them. Within a relative slack of the plane both are
   // visited, so rounding never skips a cell the ray touches.
-  int chooseBySplit(const KdNode& node, TraversalEntry& current, const Ray& ray, const Vec3& inverse_direction,
+  [[gnu::always_inline]] int chooseBySplit(const KdNode& node, TraversalEntry& current, const Ray& ray, const Vec3& inverse_direction,
                     TraversalEntry& far) const {
     const int axis = node.axis();
     const float origin = ray.origin[axis];
