@@ -87,50 +87,86 @@ bool EmbreeSingleQueries::occluded(const Ray& ray, float t_max) {
   return r.tfar < 0;  // Embree sets tfar to -inf when occluded
 }
 
-void EmbreePacketWorker::traceTile(const Tile& tile, const Camera& camera, const CourseLighting& lighting,
-                                   ImageCounts& counts) {
+namespace {
+
+// Embree's packet types and calls for a width.
+template <int Width>
+struct EmbreePacket;
+
+template <>
+struct EmbreePacket<4> {
+  using RayHit = RTCRayHit4;
+  using Rays = RTCRay4;
+  static void intersect(const int* valid, RTCScene scene, RTCIntersectContext* context, RayHit* rays) {
+    rtcIntersect4(valid, scene, context, rays);
+  }
+  static void occluded(const int* valid, RTCScene scene, RTCIntersectContext* context, Rays* rays) {
+    rtcOccluded4(valid, scene, context, rays);
+  }
+};
+
+template <>
+struct EmbreePacket<8> {
+  using RayHit = RTCRayHit8;
+  using Rays = RTCRay8;
+  static void intersect(const int* valid, RTCScene scene, RTCIntersectContext* context, RayHit* rays) {
+    rtcIntersect8(valid, scene, context, rays);
+  }
+  static void occluded(const int* valid, RTCScene scene, RTCIntersectContext* context, Rays* rays) {
+    rtcOccluded8(valid, scene, context, rays);
+  }
+};
+
+// One lane of an Embree packet of rays.
+template <typename Rays>
+void setLane(Rays& rays, int i, const Ray& ray, float t_max) {
+  setRay(ray, t_max, rays.org_x[i], rays.org_y[i], rays.org_z[i], rays.dir_x[i], rays.dir_y[i], rays.dir_z[i],
+         rays.tnear[i], rays.tfar[i]);
+  rays.time[i] = 0;
+  rays.mask[i] = ~0u;
+  rays.id[i] = static_cast<unsigned>(i);
+  rays.flags[i] = 0;
+}
+
+}  // namespace
+
+template <int Width>
+void EmbreePacketWorker<Width>::traceTile(const Tile& tile, const Camera& camera, const CourseLighting& lighting,
+                                          ImageCounts& counts) {
+  using Packet = EmbreePacket<Width>;
   for (int x = tile.x0; x < tile.x1; ++x) {
-    for (int y0 = tile.y0; y0 < tile.y1; y0 += 8) {
-      alignas(32) int valid[8];
-      alignas(32) RTCRayHit8 primary;
-      Ray rays[8];
-      for (int i = 0; i < 8; ++i) {
+    for (int y0 = tile.y0; y0 < tile.y1; y0 += Width) {
+      alignas(32) int valid[Width];
+      alignas(32) typename Packet::RayHit primary;
+      Ray rays[Width];
+      for (int i = 0; i < Width; ++i) {
         int y = y0 + i;
         valid[i] = y < tile.y1 ? -1 : 0;
         rays[i] = camera.primaryRay(x, std::min(y, tile.y1 - 1));
-        setRay(rays[i], std::numeric_limits<float>::infinity(), primary.ray.org_x[i], primary.ray.org_y[i],
-               primary.ray.org_z[i], primary.ray.dir_x[i], primary.ray.dir_y[i], primary.ray.dir_z[i],
-               primary.ray.tnear[i], primary.ray.tfar[i]);
-        primary.ray.time[i] = 0;
-        primary.ray.mask[i] = ~0u;
-        primary.ray.id[i] = static_cast<unsigned>(i);
-        primary.ray.flags[i] = 0;
+        setLane(primary.ray, i, rays[i], std::numeric_limits<float>::infinity());
         primary.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
       }
       RTCIntersectContext context;
       rtcInitIntersectContext(&context);
-      rtcIntersect8(valid, scene_, &context, &primary);
-      alignas(32) int shadow_valid[8];
-      alignas(32) RTCRay8 shadow;
-      for (int i = 0; i < 8; ++i) {
+      Packet::intersect(valid, scene_, &context, &primary);
+      alignas(32) int shadow_valid[Width];
+      alignas(32) typename Packet::Rays shadow;
+      for (int i = 0; i < Width; ++i) {
         bool hit = valid[i] && primary.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
         shadow_valid[i] = hit ? -1 : 0;
         counts.hits += hit;
         Hit h;
         h.t = hit ? primary.ray.tfar[i] : 0;
-        Ray s = lighting.shadowRay(rays[i], h);
-        setRay(s, 1.0f, shadow.org_x[i], shadow.org_y[i], shadow.org_z[i], shadow.dir_x[i], shadow.dir_y[i],
-               shadow.dir_z[i], shadow.tnear[i], shadow.tfar[i]);
-        shadow.time[i] = 0;
-        shadow.mask[i] = ~0u;
-        shadow.id[i] = static_cast<unsigned>(i);
-        shadow.flags[i] = 0;
+        setLane(shadow, i, lighting.shadowRay(rays[i], h), 1.0f);
       }
       rtcInitIntersectContext(&context);
-      rtcOccluded8(shadow_valid, scene_, &context, &shadow);
-      for (int i = 0; i < 8; ++i) counts.occluded += shadow_valid[i] && shadow.tfar[i] < 0;
+      Packet::occluded(shadow_valid, scene_, &context, &shadow);
+      for (int i = 0; i < Width; ++i) counts.occluded += shadow_valid[i] && shadow.tfar[i] < 0;
     }
   }
 }
+
+template class EmbreePacketWorker<4>;
+template class EmbreePacketWorker<8>;
 
 }  // namespace kdtrace

@@ -1,7 +1,7 @@
 #pragma once
 // Embree 3, the benchmark's comparator: a scene of the same triangles, and
-// its queries with single rays (rtcIntersect1, rtcOccluded1) and with 8-wide
-// packets (rtcIntersect8, rtcOccluded8).
+// its queries with single rays (rtcIntersect1, rtcOccluded1) and with 4- and
+// 8-wide packets (rtcIntersect4/8, rtcOccluded4/8).
 
 #include "bench/parallel_tracer.h"
 #include "scene/mesh.h"
@@ -37,8 +37,9 @@ private:
   RTCScene scene_;
 };
 
-// Traces a tile in packets of 8 pixels of a column, the shadow rays of a
-// packet's hits as a packet again.
+// Traces a tile in packets of Width (4 or 8) pixels of a column, the shadow
+// rays of a packet's hits as a packet again.
+template <int Width>
 class EmbreePacketWorker {
 public:
   explicit EmbreePacketWorker(const EmbreeScene& scene) : scene_(scene.scene()) {}

@@ -1,6 +1,6 @@
 #pragma once
-// The engine's packets in the benchmark: a tile in packets of 8 pixels of a
-// column, the shadow rays of a packet's hits as a packet again, as the
+// The engine's packets in the benchmark: a tile in packets of 4 or 8 pixels
+// of a column, the shadow rays of a packet's hits as a packet again, as the
 // Embree packet worker does.
 
 #include "accel/kd/kd_packet_tracer.h"
@@ -8,12 +8,13 @@
 
 namespace kdtrace {
 
+template <typename Lanes>
 class EnginePacketWorker {
 public:
   explicit EnginePacketWorker(const KdAccelerator& accelerator) : tracer_(accelerator) {}
 
   void traceTile(const Tile& tile, const Camera& camera, const CourseLighting& lighting, ImageCounts& counts) {
-    constexpr int kWidth = KdPacketTracer::kWidth;
+    constexpr int kWidth = Lanes::kWidth;
     for (int x = tile.x0; x < tile.x1; ++x) {
       for (int y0 = tile.y0; y0 < tile.y1; y0 += kWidth) {
         std::array<Ray, kWidth> rays, shadows;
@@ -38,7 +39,7 @@ public:
   }
 
 private:
-  KdPacketTracer tracer_;
+  KdPacketTracer<Lanes> tracer_;
 };
 
 }  // namespace kdtrace

@@ -115,8 +115,13 @@ nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments&
                                 return SingleRayWorker<EngineQueries<KdAccelerator>>{EngineQueries<KdAccelerator>(engine)};
                               });
                             }});
+    measurements.push_back({engine_name, "packet4", t, engine.tree().build_seconds, [&, t] {
+                              return traceImage(camera, lighting, size, size, t,
+                                                [&] { return EnginePacketWorker<Lanes4>(engine); });
+                            }});
     measurements.push_back({engine_name, "packet8", t, engine.tree().build_seconds, [&, t] {
-                              return traceImage(camera, lighting, size, size, t, [&] { return EnginePacketWorker(engine); });
+                              return traceImage(camera, lighting, size, size, t,
+                                                [&] { return EnginePacketWorker<Lanes8>(engine); });
                             }});
   }
   const KdTree& tree = engines.front()->tree();
@@ -130,8 +135,11 @@ nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments&
                                 return SingleRayWorker<EmbreeSingleQueries>{EmbreeSingleQueries(e)};
                               });
                             }});
+    measurements.push_back({"embree", "packet4", t, e.buildSeconds(), [&, t] {
+                              return traceImage(camera, lighting, size, size, t, [&] { return EmbreePacketWorker<4>(e); });
+                            }});
     measurements.push_back({"embree", "packet8", t, e.buildSeconds(), [&, t] {
-                              return traceImage(camera, lighting, size, size, t, [&] { return EmbreePacketWorker(e); });
+                              return traceImage(camera, lighting, size, size, t, [&] { return EmbreePacketWorker<8>(e); });
                             }});
   }
 #endif

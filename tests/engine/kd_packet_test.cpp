@@ -1,4 +1,4 @@
-// Packets of eight rays answer exactly as single rays do: the same
+// Packets of four and of eight rays answer exactly as single rays do: the same
 // triangle at the same t, the same any-hit answers, for packets that agree
 // in their directions' signs (the packet path) and for those that do not
 // (which drop to single rays).
@@ -12,10 +12,9 @@
 namespace kdtrace::testing {
 namespace {
 
-constexpr int kWidth = KdPacketTracer::kWidth;
-
 // Packets of rays whose directions share the signs of a random direction,
 // from random points around the scene; every fourth packet random rays.
+template <int kWidth>
 std::vector<std::array<Ray, kWidth>> packets(const TriangleSoup& soup, int count, unsigned seed) {
   std::mt19937 random(seed);
   std::vector<Ray> incoherent = differentialRays(soup, std::size_t(count) * kWidth, seed);
@@ -42,21 +41,23 @@ std::vector<std::array<Ray, kWidth>> packets(const TriangleSoup& soup, int count
   return result;
 }
 
-TEST(KdPackets, AnswerExactlyAsSingleRays) {
+template <typename Lanes>
+void expectPacketsAnswerAsSingleRays() {
+  constexpr int kWidth = Lanes::kWidth;
   int coherent_packets = 0;
   for (const NamedScene& scene : differentialScenes()) {
     for (const KdTreeOptions& options : allKdVariants()) {
       if (options.bounds != ChildBounds::cell || options.traversal != Traversal::ordered) continue;
       const KdAccelerator tree(scene.soup, buildKdTree(scene.soup, options));
-      KdPacketTracer tracer(tree);
+      KdPacketTracer<Lanes> tracer(tree);
       auto context = tree.makeContext<false>();
       int mismatches = 0;
-      for (const auto& packet : packets(scene.soup, 400, 3)) {
+      for (const auto& packet : packets<kWidth>(scene.soup, 400, 3)) {
         std::array<bool, kWidth> active, found{}, occluded{};
         std::array<Hit, kWidth> hits;
         std::array<float, kWidth> t_max;
         for (int i = 0; i < kWidth; ++i) {
-          active[i] = i != 5;  // one lane left out
+          active[i] = i != kWidth - 3;  // one lane left out
           t_max[i] = i % 2 ? 1.0f : 3.0f;
         }
         bool same_signs = true;
@@ -87,6 +88,9 @@ TEST(KdPackets, AnswerExactlyAsSingleRays) {
   }
   EXPECT_GT(coherent_packets, 1000);
 }
+
+TEST(KdPackets, FourLanesAnswerExactlyAsSingleRays) { expectPacketsAnswerAsSingleRays<Lanes4>(); }
+TEST(KdPackets, EightLanesAnswerExactlyAsSingleRays) { expectPacketsAnswerAsSingleRays<Lanes8>(); }
 
 }  // namespace
 }  // namespace kdtrace::testing

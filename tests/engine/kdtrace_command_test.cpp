@@ -147,7 +147,7 @@ TEST_F(KdtraceCommand, BenchReportsEverySystemsFigures) {
     EXPECT_NEAR(r["occluded"].get<double>(), 977, 10);
     if (!bench["embree"].is_null()) EXPECT_TRUE(r.contains("ratio_to_embree"));
   }
-  EXPECT_EQ(engine_rows, 4);  // single rays and packets, 1 and 2 threads
+  EXPECT_EQ(engine_rows, 6);  // single rays, 4- and 8-wide packets, 1 and 2 threads
   EXPECT_NE(result.out.find("teapot: 6320 triangles"), std::string::npos) << result.out;
   // By default fast without its refinement beyond the greedy SAH.
   EXPECT_EQ(bench["accelerator"]["name"], "fast");

@@ -1,7 +1,7 @@
 #pragma once
-// Eight rays at a time through a k-d tree of cells with ordered traversal
-// (the fast preset), the course's optimised test on all eight lanes at
-// once (Wald's packet traversal). The rays must agree in the sign of every
+// Four (SSE) or eight (AVX) rays at a time through a k-d tree of cells
+// with ordered traversal (the fast preset), the course's optimised test on
+// all lanes at once (Wald's packet traversal). The rays must agree in the sign of every
 // direction component, so that one order of children suits them all; a
 // packet that disagrees, or has a zero component, drops to single rays.
 //
@@ -11,7 +11,7 @@
 
 #include "accel/kd/kd_accelerator.h"
 #include "geometry/course_tests.h"
-#include "geometry/optimized_test8.h"
+#include "geometry/optimized_test_packet.h"
 
 #include <array>
 #include <cmath>
@@ -20,14 +20,16 @@
 
 namespace kdtrace {
 
+template <typename Lanes>
 struct alignas(32) PacketEntry {
-  __m256 t_enter, t_exit;
+  Lanes t_enter, t_exit;
   std::uint32_t node;
 };
 
+template <typename Lanes>
 class KdPacketTracer {
 public:
-  static constexpr int kWidth = 8;
+  static constexpr int kWidth = Lanes::kWidth;
 
   explicit KdPacketTracer(const KdAccelerator& accelerator)
       : accelerator_(accelerator), tree_(accelerator.tree()), soup_(accelerator.soup()),
@@ -109,39 +111,36 @@ private:
         exit[i] = -std::numeric_limits<float>::infinity();
       }
     }
-    const Ray8 ray{_mm256_load_ps(ox), _mm256_load_ps(oy), _mm256_load_ps(oz),
-                   _mm256_load_ps(dx), _mm256_load_ps(dy), _mm256_load_ps(dz)};
-    const __m256 origin[3] = {ray.ox, ray.oy, ray.oz};
-    const __m256 one = _mm256_set1_ps(1);
-    const __m256 inverse[3] = {_mm256_div_ps(one, ray.dx), _mm256_div_ps(one, ray.dy), _mm256_div_ps(one, ray.dz)};
-    __m256 t_enter = _mm256_load_ps(enter), t_exit = _mm256_load_ps(exit);
-    __m256 t_best = _mm256_load_ps(best);
+    const RayPacket<Lanes> ray{Lanes::load(ox), Lanes::load(oy), Lanes::load(oz),
+                               Lanes::load(dx), Lanes::load(dy), Lanes::load(dz)};
+    const Lanes origin[3] = {ray.ox, ray.oy, ray.oz};
+    const Lanes one = Lanes::broadcast(1);
+    const Lanes inverse[3] = {one / ray.dx, one / ray.dy, one / ray.dz};
+    Lanes t_enter = Lanes::load(enter), t_exit = Lanes::load(exit);
+    Lanes t_best = Lanes::load(best);
     std::uint32_t node = 0;
     std::size_t stack_size = 0;
-    const __m256 slack = _mm256_set1_ps(kSlabSlack);
-    const __m256 relative = _mm256_set1_ps(4 * std::numeric_limits<float>::epsilon());
-    const __m256 sign_bit = _mm256_set1_ps(-0.0f);
+    const Lanes slack = Lanes::broadcast(kSlabSlack);
+    const Lanes relative = Lanes::broadcast(4 * std::numeric_limits<float>::epsilon());
+    const Lanes sign_bit = Lanes::broadcast(-0.0f);
     while (true) {
       // Lanes still looking here: a non-empty interval not beyond their hit.
-      __m256 live = _mm256_and_ps(_mm256_cmp_ps(t_enter, t_exit, _CMP_LE_OQ),
-                                  _mm256_cmp_ps(t_enter, _mm256_mul_ps(t_best, slack), _CMP_LE_OQ));
-      bool descend = _mm256_movemask_ps(live) != 0;
+      Lanes live = lessEqual(t_enter, t_exit) & lessEqual(t_enter, t_best * slack);
+      bool descend = live.mask() != 0;
       while (descend && !tree_.nodes[node].isLeaf()) {
         const KdNode& n = tree_.nodes[node];
         const int axis = n.axis();
         if (!tree_.inner_lists.empty() && tree_.inner_lists[node].count > 0)
           testTriangles<AnyHit>(tree_.inner_lists[node], ray, live, t_best, found, hits);
-        const __m256 t_split = _mm256_mul_ps(_mm256_sub_ps(_mm256_set1_ps(n.split), origin[axis]), inverse[axis]);
-        const __m256 margin = _mm256_mul_ps(_mm256_andnot_ps(sign_bit, t_split), relative);
-        const __m256 first_exit = _mm256_min_ps(t_exit, _mm256_add_ps(t_split, margin));
-        const __m256 second_enter = _mm256_max_ps(t_enter, _mm256_sub_ps(t_split, margin));
+        const Lanes t_split = (Lanes::broadcast(n.split) - origin[axis]) * inverse[axis];
+        const Lanes margin = andNot(sign_bit, t_split) * relative;
+        const Lanes first_exit = min(t_exit, t_split + margin);
+        const Lanes second_enter = max(t_enter, t_split - margin);
         const std::uint32_t below = node + 1, above = n.aboveChild();
         const std::uint32_t first = positive[axis] ? below : above, second = positive[axis] ? above : below;
         // Empty leaves are neither visited nor pushed.
-        const bool in_first = !tree_.isEmptyLeaf(first) &&
-            _mm256_movemask_ps(_mm256_and_ps(live, _mm256_cmp_ps(t_enter, first_exit, _CMP_LE_OQ))) != 0;
-        const bool in_second = !tree_.isEmptyLeaf(second) &&
-            _mm256_movemask_ps(_mm256_and_ps(live, _mm256_cmp_ps(second_enter, t_exit, _CMP_LE_OQ))) != 0;
+        const bool in_first = !tree_.isEmptyLeaf(first) && (live & lessEqual(t_enter, first_exit)).mask() != 0;
+        const bool in_second = !tree_.isEmptyLeaf(second) && (live & lessEqual(second_enter, t_exit)).mask() != 0;
         if (in_first && in_second) {
           stack_[stack_size++] = {second_enter, t_exit, second};
           node = first;
@@ -155,19 +154,17 @@ private:
         } else {
           descend = false;
         }
-        live = _mm256_and_ps(live, _mm256_and_ps(_mm256_cmp_ps(t_enter, t_exit, _CMP_LE_OQ),
-                                                 _mm256_cmp_ps(t_enter, _mm256_mul_ps(t_best, slack), _CMP_LE_OQ)));
-        descend = descend && _mm256_movemask_ps(live) != 0;
+        live = live & lessEqual(t_enter, t_exit) & lessEqual(t_enter, t_best * slack);
+        descend = descend && live.mask() != 0;
       }
       if (descend) testTriangles<AnyHit>(tree_.nodes[node].leafTriangles(), ray, live, t_best, found, hits);
       // The next waiting node with a lane that can still find a nearer hit
       // (an occluded lane's best is -infinity: it waits for nothing).
       while (true) {
         if (stack_size == 0) return;
-        const PacketEntry& entry = stack_[--stack_size];
-        __m256 waiting = _mm256_cmp_ps(entry.t_enter, _mm256_mul_ps(t_best, slack), _CMP_LE_OQ);
-        waiting = _mm256_and_ps(waiting, _mm256_cmp_ps(entry.t_enter, entry.t_exit, _CMP_LE_OQ));
-        if (_mm256_movemask_ps(waiting) == 0) continue;
+        const PacketEntry<Lanes>& entry = stack_[--stack_size];
+        const Lanes waiting = lessEqual(entry.t_enter, t_best * slack) & lessEqual(entry.t_enter, entry.t_exit);
+        if (waiting.mask() == 0) continue;
         node = entry.node;
         t_enter = entry.t_enter;
         t_exit = entry.t_exit;
@@ -185,20 +182,20 @@ private:
   // Tests the run's triangles on the live lanes, keeping each lane's
   // nearest hit (any-hit: marking occluded lanes done).
   template <bool AnyHit>
-  void testTriangles(TriangleRun run, const Ray8& ray, __m256& live, __m256& t_best, std::array<bool, kWidth>& found,
-                     std::array<Hit, kWidth>& hits) {
+  void testTriangles(TriangleRun run, const RayPacket<Lanes>& ray, Lanes& live, Lanes& t_best,
+                     std::array<bool, kWidth>& found, std::array<Hit, kWidth>& hits) {
     for (std::uint32_t k = run.first; k < run.first + run.count; ++k) {
       const std::uint32_t triangle = tree_.triangle_indices[k];
       const auto& c = soup_.corners[triangle];
-      __m256 t, u, v;
-      const __m256 hit = _mm256_and_ps(live, intersectOptimized8(ray, c[0], c[1], c[2], t_best, t, u, v));
-      int mask = _mm256_movemask_ps(hit);
+      Lanes t, u, v;
+      const Lanes hit = live & intersectOptimizedPacket(ray, c[0], c[1], c[2], t_best, t, u, v);
+      const int mask = hit.mask();
       if (mask == 0) continue;
       alignas(32) float ts[kWidth], us[kWidth], vs[kWidth], bests[kWidth];
-      _mm256_store_ps(ts, t);
-      _mm256_store_ps(us, u);
-      _mm256_store_ps(vs, v);
-      _mm256_store_ps(bests, t_best);
+      t.store(ts);
+      u.store(us);
+      v.store(vs);
+      t_best.store(bests);
       for (int i = 0; i < kWidth; ++i) {
         if (!(mask >> i & 1)) continue;
         if (AnyHit) {
@@ -211,8 +208,8 @@ private:
         bests[i] = ts[i];
         found[i] = true;
       }
-      t_best = _mm256_load_ps(bests);
-      if (AnyHit) live = _mm256_andnot_ps(hit, live);
+      t_best = Lanes::load(bests);
+      if (AnyHit) live = andNot(hit, live);
     }
   }
 
@@ -220,7 +217,7 @@ private:
   const KdTree& tree_;
   const TriangleSoup& soup_;
   QueryContext<false> context_;
-  std::vector<PacketEntry> stack_;
+  std::vector<PacketEntry<Lanes>> stack_;
 };
 
 }  // namespace kdtrace

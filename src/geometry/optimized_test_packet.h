@@ -1,0 +1,81 @@
+#pragma once
+// The course's optimised ray/triangle test for a packet of rays at once
+// (four with SSE, eight with AVX), step for step the arithmetic of
+// OptimizedTest, without fused multiply-adds: each lane gives bit for bit
+// the single ray's answer.
+
+#include "geometry/ray.h"
+#include "geometry/simd_lanes.h"
+
+namespace kdtrace {
+
+// A packet of rays, structure of arrays.
+template <typename Lanes>
+struct RayPacket {
+  Lanes ox, oy, oz, dx, dy, dz;
+};
+
+namespace optimized_test_packet {
+
+template <typename Lanes>
+struct Vec {
+  Lanes x, y, z;
+};
+
+template <typename Lanes>
+Lanes dot(const Vec<Lanes>& a, const Vec<Lanes>& b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+
+// A triangle's vector, the same in every lane.
+template <typename Lanes>
+Vec<Lanes> broadcast(const Vec3& v) {
+  return {Lanes::broadcast(v.x), Lanes::broadcast(v.y), Lanes::broadcast(v.z)};
+}
+
+template <typename Lanes>
+Vec<Lanes> minus(const Vec<Lanes>& a, const Vec<Lanes>& b) {
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+
+template <typename Lanes>
+Vec<Lanes> cross(const Vec<Lanes>& a, const Vec<Lanes>& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+
+}  // namespace optimized_test_packet
+
+// The lanes where the ray meets the triangle (a, b, c) at 0 <= t <= t_max,
+// as a mask; t, u, v hold their answers.
+template <typename Lanes>
+Lanes intersectOptimizedPacket(const RayPacket<Lanes>& ray, const Vec3& a, const Vec3& b, const Vec3& c,
+                               Lanes t_max, Lanes& t, Lanes& u, Lanes& v) {
+  using namespace optimized_test_packet;
+  using V = Vec<Lanes>;
+  const Vec3 n3 = kdtrace::cross(b - a, c - a);
+  const V normal = broadcast<Lanes>(n3);
+  const V origin{ray.ox, ray.oy, ray.oz}, direction{ray.dx, ray.dy, ray.dz};
+  const Lanes denominator = dot(normal, direction);
+  const Lanes scale = Lanes::broadcast(kdtrace::dot(n3, n3)) * dot(direction, direction);
+  Lanes mask = greater(denominator * denominator, Lanes::broadcast(1e-12f) * scale);
+  t = (Lanes::broadcast(kdtrace::dot(n3, a)) - dot(normal, origin)) / denominator;
+  mask = mask & greaterEqual(t, Lanes::zero());
+  mask = mask & lessEqual(t, t_max);
+  u = v = Lanes::zero();
+  if (mask.mask() == 0) return mask;
+  const V p{ray.ox + ray.dx * t, ray.oy + ray.dy * t, ray.oz + ray.dz * t};
+  const Lanes zero = Lanes::zero();
+  // Rejected only when the edge function is below zero (NaN passes, as in
+  // the single-ray test).
+  mask = mask & notLess(dot(normal, cross(broadcast<Lanes>(b - a), minus(p, broadcast<Lanes>(a)))), zero);
+  const V opposite_a = cross(broadcast<Lanes>(c - b), minus(p, broadcast<Lanes>(b)));
+  mask = mask & notLess(dot(normal, opposite_a), zero);
+  const V opposite_b = cross(broadcast<Lanes>(a - c), minus(p, broadcast<Lanes>(c)));
+  mask = mask & notLess(dot(normal, opposite_b), zero);
+  const Lanes squared_area = Lanes::broadcast(kdtrace::dot(n3, n3));
+  u = sqrt(dot(opposite_a, opposite_a) / squared_area);
+  v = sqrt(dot(opposite_b, opposite_b) / squared_area);
+  return mask;
+}
+
+}  // namespace kdtrace

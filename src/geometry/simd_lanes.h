@@ -1,0 +1,63 @@
+#pragma once
+// Four (SSE) or eight (AVX) floats processed together, one per ray of a
+// packet, with the few operations the packet code needs. Both types have
+// the same interface, so that the packet test and traversal are written
+// once for either width. Comparisons give masks (all bits set in a lane
+// where they hold) and keep IEEE semantics: ordered ones are false for
+// NaN, notLess is true for it, as `!(a < b)` is in scalar code.
+
+#include <immintrin.h>
+
+namespace kdtrace {
+
+struct Lanes4 {
+  static constexpr int kWidth = 4;
+  __m128 v;
+
+  static Lanes4 broadcast(float x) { return {_mm_set1_ps(x)}; }
+  static Lanes4 zero() { return {_mm_setzero_ps()}; }
+  static Lanes4 load(const float* p) { return {_mm_load_ps(p)}; }
+  void store(float* p) const { _mm_store_ps(p, v); }
+  int mask() const { return _mm_movemask_ps(v); }  // one bit per lane's sign
+
+  friend Lanes4 operator+(Lanes4 a, Lanes4 b) { return {_mm_add_ps(a.v, b.v)}; }
+  friend Lanes4 operator-(Lanes4 a, Lanes4 b) { return {_mm_sub_ps(a.v, b.v)}; }
+  friend Lanes4 operator*(Lanes4 a, Lanes4 b) { return {_mm_mul_ps(a.v, b.v)}; }
+  friend Lanes4 operator/(Lanes4 a, Lanes4 b) { return {_mm_div_ps(a.v, b.v)}; }
+  friend Lanes4 operator&(Lanes4 a, Lanes4 b) { return {_mm_and_ps(a.v, b.v)}; }
+  friend Lanes4 andNot(Lanes4 a, Lanes4 b) { return {_mm_andnot_ps(a.v, b.v)}; }  // ~a & b
+  friend Lanes4 min(Lanes4 a, Lanes4 b) { return {_mm_min_ps(a.v, b.v)}; }
+  friend Lanes4 max(Lanes4 a, Lanes4 b) { return {_mm_max_ps(a.v, b.v)}; }
+  friend Lanes4 sqrt(Lanes4 a) { return {_mm_sqrt_ps(a.v)}; }
+  friend Lanes4 lessEqual(Lanes4 a, Lanes4 b) { return {_mm_cmple_ps(a.v, b.v)}; }
+  friend Lanes4 greater(Lanes4 a, Lanes4 b) { return {_mm_cmpgt_ps(a.v, b.v)}; }
+  friend Lanes4 greaterEqual(Lanes4 a, Lanes4 b) { return {_mm_cmpge_ps(a.v, b.v)}; }
+  friend Lanes4 notLess(Lanes4 a, Lanes4 b) { return {_mm_cmpnlt_ps(a.v, b.v)}; }
+};
+
+struct Lanes8 {
+  static constexpr int kWidth = 8;
+  __m256 v;
+
+  static Lanes8 broadcast(float x) { return {_mm256_set1_ps(x)}; }
+  static Lanes8 zero() { return {_mm256_setzero_ps()}; }
+  static Lanes8 load(const float* p) { return {_mm256_load_ps(p)}; }
+  void store(float* p) const { _mm256_store_ps(p, v); }
+  int mask() const { return _mm256_movemask_ps(v); }
+
+  friend Lanes8 operator+(Lanes8 a, Lanes8 b) { return {_mm256_add_ps(a.v, b.v)}; }
+  friend Lanes8 operator-(Lanes8 a, Lanes8 b) { return {_mm256_sub_ps(a.v, b.v)}; }
+  friend Lanes8 operator*(Lanes8 a, Lanes8 b) { return {_mm256_mul_ps(a.v, b.v)}; }
+  friend Lanes8 operator/(Lanes8 a, Lanes8 b) { return {_mm256_div_ps(a.v, b.v)}; }
+  friend Lanes8 operator&(Lanes8 a, Lanes8 b) { return {_mm256_and_ps(a.v, b.v)}; }
+  friend Lanes8 andNot(Lanes8 a, Lanes8 b) { return {_mm256_andnot_ps(a.v, b.v)}; }
+  friend Lanes8 min(Lanes8 a, Lanes8 b) { return {_mm256_min_ps(a.v, b.v)}; }
+  friend Lanes8 max(Lanes8 a, Lanes8 b) { return {_mm256_max_ps(a.v, b.v)}; }
+  friend Lanes8 sqrt(Lanes8 a) { return {_mm256_sqrt_ps(a.v)}; }
+  friend Lanes8 lessEqual(Lanes8 a, Lanes8 b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_LE_OQ)}; }
+  friend Lanes8 greater(Lanes8 a, Lanes8 b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_GT_OQ)}; }
+  friend Lanes8 greaterEqual(Lanes8 a, Lanes8 b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_GE_OQ)}; }
+  friend Lanes8 notLess(Lanes8 a, Lanes8 b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_NLT_UQ)}; }
+};
+
+}  // namespace kdtrace
