@@ -134,6 +134,9 @@ private:
       bool reached_leaf = true;
       while (!tree_.nodes[current.node].isLeaf()) {
         const KdNode& node = tree_.nodes[current.node];
+        // The above child lies far away in memory: fetch it while the
+        // split is weighed.
+        __builtin_prefetch(&tree_.nodes[node.aboveChild()]);
         context.counter.step();
         if (inner_lists) {
           const TriangleRun run = tree_.inner_lists[current.node];
