@@ -277,47 +277,57 @@ private:
 
   // Splits the node's sorted events between the children, keeping their
   // order; straddlers stay here (straddle=node) or get new events in both
-  // children, sorted and merged in.
+  // children, sorted and merged in. Each child's lists are allocated once,
+  // with room for the straddlers' new events.
   void distribute(EventLists& events, const Bounds3& below_cell, const Bounds3& above_cell,
                   EventLists& below, EventLists& above, std::vector<KdReference>& here) {
     for (const Event& e : events[0])
       if (e.type != kEnd && side_[e.triangle] == kBoth) here.push_back({e.triangle, Bounds3()});
+    const bool clip_straddlers = options_.straddle != StraddlePolicy::node;
+    const std::size_t room = clip_straddlers ? 2 * here.size() : 0;  // at most two events per axis each
     for (int axis = 0; axis < 3; ++axis) {
-      below[axis].reserve(events[axis].size());
-      above[axis].reserve(events[axis].size());
+      std::size_t below_count = 0, above_count = 0;
+      for (const Event& e : events[axis]) {
+        below_count += side_[e.triangle] == kBelow;
+        above_count += side_[e.triangle] == kAbove;
+      }
+      below[axis].reserve(below_count + room);
+      above[axis].reserve(above_count + room);
       for (const Event& e : events[axis]) {
         if (side_[e.triangle] == kBelow) below[axis].push_back(e);
         else if (side_[e.triangle] == kAbove) above[axis].push_back(e);
       }
       std::vector<Event>().swap(events[axis]);
     }
-    if (options_.straddle == StraddlePolicy::node) {
-      for (int axis = 0; axis < 3; ++axis) {  // give back the reserve
-        below[axis].shrink_to_fit();
-        above[axis].shrink_to_fit();
-      }
-      return;
+    if (!clip_straddlers) return;
+    for (int axis = 0; axis < 3; ++axis) {
+      fresh_below_[axis].clear();
+      fresh_above_[axis].clear();
     }
-    EventLists new_below, new_above;
     for (const KdReference& r : here) {
       Bounds3 whole = soup_.bounds(r.triangle);
       Bounds3 b = boundsInCell(soup_, r.triangle, whole, below_cell, options_.straddle);
-      if (!b.isEmpty()) addEvents(r.triangle, b, new_below);
+      if (!b.isEmpty()) addEvents(r.triangle, b, fresh_below_);
       Bounds3 a = boundsInCell(soup_, r.triangle, whole, above_cell, options_.straddle);
-      if (!a.isEmpty()) addEvents(r.triangle, a, new_above);
+      if (!a.isEmpty()) addEvents(r.triangle, a, fresh_above_);
     }
     here.clear();
-    mergeIn(new_below, below);
-    mergeIn(new_above, above);
+    for (int axis = 0; axis < 3; ++axis) {
+      mergeInto(fresh_below_[axis], below[axis]);
+      mergeInto(fresh_above_[axis], above[axis]);
+    }
   }
 
-  static void mergeIn(EventLists& fresh, EventLists& lists) {
-    for (int axis = 0; axis < 3; ++axis) {
-      std::sort(fresh[axis].begin(), fresh[axis].end());
-      std::vector<Event> merged(lists[axis].size() + fresh[axis].size());
-      std::merge(lists[axis].begin(), lists[axis].end(), fresh[axis].begin(), fresh[axis].end(),
-                 merged.begin());
-      lists[axis].swap(merged);
+  // Sorts the fresh events and merges them into the sorted list in place,
+  // from the back (the list has room for them), in std::merge's order: of
+  // equal events the list's come first.
+  static void mergeInto(std::vector<Event>& fresh, std::vector<Event>& list) {
+    std::sort(fresh.begin(), fresh.end());
+    std::size_t i = list.size(), j = fresh.size();
+    list.resize(i + j);
+    for (std::size_t k = i + j; j > 0;) {
+      if (i > 0 && fresh[j - 1] < list[i - 1]) list[--k] = list[--i];
+      else list[--k] = fresh[--j];
     }
   }
 
@@ -327,6 +337,7 @@ private:
   unsigned depth_limit_;
   unsigned fork_levels_;
   std::vector<Side> side_;  // per triangle, valid for the node being split
+  EventLists fresh_below_, fresh_above_;  // the straddlers' new events, reused node after node
 };
 
 }  // namespace
