@@ -59,6 +59,44 @@ struct Split {
   bool parts(std::size_t count) const { return below > 0 && above > 0 && (below < count || above < count); }
 };
 
+// The SAH cost of splitting a node's box at a position on one axis, with
+// below and above triangles on the two sides (straddlers counted on both);
+// what does not depend on the position is worked out once per axis.
+class SplitCost {
+public:
+  SplitCost(const KdTreeOptions& options, const Bounds3& box, int axis, std::size_t count)
+      : options_(options), lo_(box.lo[axis]), hi_(box.hi[axis]), count_(count) {
+    // A child's area is 2 (d1 d2 + length (d1 + d2)), d1 and d2 the extents
+    // across the axis.
+    const Vec3 extent = box.extent();
+    const float d1 = extent[(axis + 1) % 3], d2 = extent[(axis + 2) % 3];
+    across_ = d1 * d2;
+    around_ = d1 + d2;
+    inverse_area_ = 1 / box.surfaceArea();
+  }
+
+  float operator()(float position, std::size_t below, std::size_t above) const {
+    const float p_below = 2 * (across_ + (position - lo_) * around_) * inverse_area_;
+    const float p_above = 2 * (across_ + (hi_ - position) * around_) * inverse_area_;
+    float tests;
+    if (options_.straddle == StraddlePolicy::node) {
+      // Straddlers stay here and are tested whenever the node is visited.
+      float straddling = static_cast<float>(below + above - count_);
+      tests = straddling + p_below * (below - straddling) + p_above * (above - straddling);
+    } else {
+      tests = p_below * below + p_above * above;
+    }
+    float bonus = (below == 0 || above == 0) ? 1 - options_.empty_bonus : 1;
+    return bonus * (options_.traversal_cost + options_.intersection_cost * tests);
+  }
+
+private:
+  const KdTreeOptions& options_;
+  float lo_, hi_;
+  std::size_t count_;
+  float across_, around_, inverse_area_;
+};
+
 enum Side : std::uint8_t { kBelow, kAbove, kBoth };
 
 // Under a termination factor above 1: splits costlier than a leaf allowed
@@ -185,30 +223,6 @@ private:
     return below + above;
   }
 
-  // The SAH cost of splitting box at position on axis, with below and
-  // above triangles on the two sides (straddlers counted on both).
-  float cost(const Bounds3& box, int axis, float position, std::size_t below, std::size_t above,
-             std::size_t count) const {
-    // A child's area is 2 (d1 d2 + length (d1 + d2)), d1 and d2 the extents
-    // across the axis.
-    const Vec3 extent = box.extent();
-    const float d1 = extent[(axis + 1) % 3], d2 = extent[(axis + 2) % 3];
-    const float across = d1 * d2, around = d1 + d2;
-    const float inverse_area = 1 / box.surfaceArea();
-    const float p_below = 2 * (across + (position - box.lo[axis]) * around) * inverse_area;
-    const float p_above = 2 * (across + (box.hi[axis] - position) * around) * inverse_area;
-    float tests;
-    if (options_.straddle == StraddlePolicy::node) {
-      // Straddlers stay here and are tested whenever the node is visited.
-      float straddling = static_cast<float>(below + above - count);
-      tests = straddling + p_below * (below - straddling) + p_above * (above - straddling);
-    } else {
-      tests = p_below * below + p_above * above;
-    }
-    float bonus = (below == 0 || above == 0) ? 1 - options_.empty_bonus : 1;
-    return bonus * (options_.traversal_cost + options_.intersection_cost * tests);
-  }
-
   // One sweep per axis over the sorted events, counting the triangles
   // entirely below, lying in, and reaching above each candidate plane.
   Split bestSplit(const EventLists& events, const Bounds3& box, std::size_t count) const {
@@ -216,6 +230,7 @@ private:
     if (!(box.surfaceArea() > 0)) return best;
     for (int axis = 0; axis < 3; ++axis) {
       const std::vector<Event>& list = events[axis];
+      const SplitCost cost(options_, box, axis, count);
       std::size_t below = 0, above = count;
       for (std::size_t i = 0; i < list.size();) {
         float position = list[i].position;
@@ -225,8 +240,8 @@ private:
         for (; i < list.size() && list[i].position == position && list[i].type == kStart; ++i) ++starting;
         above -= planar + ending;
         if (box.lo[axis] < position && position < box.hi[axis]) {
-          float planar_below = cost(box, axis, position, below + planar, above, count);
-          float planar_above = cost(box, axis, position, below, above + planar, count);
+          float planar_below = cost(position, below + planar, above);
+          float planar_above = cost(position, below, above + planar);
           float c = std::min(planar_below, planar_above);
           if (c < best.cost) {
             const bool below_side = planar_below <= planar_above;
@@ -255,7 +270,7 @@ private:
       if ((e.type == kStart && e.position < position) || (e.type == kPlanar && e.position <= position)) ++below;
       if (e.type != kStart && e.position > position) ++above;
     }
-    const float c = cost(box, axis, position, below, above, count);
+    const float c = SplitCost(options_, box, axis, count)(position, below, above);
     if (c < best.cost) best = {axis, position, true, c, below, above};
   }
 
