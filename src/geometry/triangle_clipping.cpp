@@ -31,14 +31,28 @@ Polygon clip(const Polygon& in, int axis, float position, float sign) {
   return out;
 }
 
+// Whether the whole polygon lies on the kept side of the plane, which then
+// leaves it as it is.
+bool inside(const Polygon& polygon, int axis, float position, float sign) {
+  for (int i = 0; i < polygon.size; ++i)
+    if (sign * (polygon.corners[i][axis] - position) < 0) return false;
+  return true;
+}
+
+// Clips against the plane unless the polygon lies wholly on its kept side
+// (a straddler mostly crosses one or two of a cell's six planes).
+void clipIfCrossing(Polygon& polygon, int axis, float position, float sign) {
+  if (polygon.size > 0 && !inside(polygon, axis, position, sign)) polygon = clip(polygon, axis, position, sign);
+}
+
 }  // namespace
 
 Bounds3 clippedBounds(const std::array<Vec3, 3>& triangle, const Bounds3& box) {
   Polygon polygon;
   for (const Vec3& p : triangle) polygon.corners[polygon.size++] = p;
-  for (int axis = 0; axis < 3 && polygon.size > 0; ++axis) {
-    polygon = clip(polygon, axis, box.lo[axis], 1);
-    if (polygon.size > 0) polygon = clip(polygon, axis, box.hi[axis], -1);
+  for (int axis = 0; axis < 3; ++axis) {
+    clipIfCrossing(polygon, axis, box.lo[axis], 1);
+    clipIfCrossing(polygon, axis, box.hi[axis], -1);
   }
   if (polygon.size == 0) return Bounds3();
   Bounds3 bounds;
