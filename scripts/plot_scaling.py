@@ -15,7 +15,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (after choosing the backend)
 
-LABELS = {"brute": "brute force", "classic": "classic tree (assignment)", "fast": "kdtrace fast",
+LABELS = {"brute": "brute force", "classic": "classic tree (assignment)", "kdtrace": "kdtrace (bench's default tree)",
           "embree": "Embree 3"}
 
 

@@ -90,32 +90,21 @@ bool EmbreeSingleQueries::occluded(const Ray& ray, float t_max) {
 namespace {
 
 // Embree's packet types and calls for a width.
+template <typename RayHitType, typename RaysType, void (*IntersectCall)(const int*, RTCScene, RTCIntersectContext*, RayHitType*),
+          void (*OccludedCall)(const int*, RTCScene, RTCIntersectContext*, RaysType*)>
+struct EmbreePacketCalls {
+  using RayHit = RayHitType;
+  using Rays = RaysType;
+  static constexpr auto intersect = IntersectCall;
+  static constexpr auto occluded = OccludedCall;
+};
+
 template <int Width>
 struct EmbreePacket;
-
 template <>
-struct EmbreePacket<4> {
-  using RayHit = RTCRayHit4;
-  using Rays = RTCRay4;
-  static void intersect(const int* valid, RTCScene scene, RTCIntersectContext* context, RayHit* rays) {
-    rtcIntersect4(valid, scene, context, rays);
-  }
-  static void occluded(const int* valid, RTCScene scene, RTCIntersectContext* context, Rays* rays) {
-    rtcOccluded4(valid, scene, context, rays);
-  }
-};
-
+struct EmbreePacket<4> : EmbreePacketCalls<RTCRayHit4, RTCRay4, rtcIntersect4, rtcOccluded4> {};
 template <>
-struct EmbreePacket<8> {
-  using RayHit = RTCRayHit8;
-  using Rays = RTCRay8;
-  static void intersect(const int* valid, RTCScene scene, RTCIntersectContext* context, RayHit* rays) {
-    rtcIntersect8(valid, scene, context, rays);
-  }
-  static void occluded(const int* valid, RTCScene scene, RTCIntersectContext* context, Rays* rays) {
-    rtcOccluded8(valid, scene, context, rays);
-  }
-};
+struct EmbreePacket<8> : EmbreePacketCalls<RTCRayHit8, RTCRay8, rtcIntersect8, rtcOccluded8> {};
 
 // One lane of an Embree packet of rays.
 template <typename Rays>

@@ -233,8 +233,8 @@ void scalingStudy(const BenchArguments& a) {
     engine("classic", classic, classic.tree().build_seconds, a.runs);
     KdTreeOptions engine_options = a.choice.kd;
     engine_options.build_threads = 1;
-    const KdAccelerator fast(soup, buildKdTree(soup, engine_options));
-    engine(a.choice.name.c_str(), fast, fast.tree().build_seconds, a.runs);
+    const KdAccelerator tree(soup, buildKdTree(soup, engine_options));
+    engine("kdtrace", tree, tree.tree().build_seconds, a.runs);
 #ifdef KDTRACE_HAVE_EMBREE
     const EmbreeScene embree(mesh, 1);
     ImageCounts counts;
