@@ -32,14 +32,17 @@
 namespace kdtrace {
 namespace {
 
-// fast without its refinement beyond the greedy SAH: nearly twice fast's
-// tests on the course scene, but the quickest trace measured (fast's
-// deeper tree costs some 15 to 25 % more trace time).
+// fast without its refinement beyond the greedy SAH, and with a larger
+// bonus for cutting off empty space: twice fast's tests on the course
+// scene, but the quickest trace measured (fast's deeper tree costs some 15
+// to 30 % more trace time), and a smaller tree, built sooner. (An empty
+// bonus of 0.4 or more leaves the dragon's tree too shallow.)
 AcceleratorArguments quickestTrace() {
   AcceleratorArguments a;
   a.accel = "fast";
   a.termination_factor = 1;
   a.extra_depth = 0;
+  a.empty_bonus = 0.3f;
   return a;
 }
 
@@ -281,8 +284,8 @@ void addBenchCommand(CLI::App& app) {
   auto a = std::make_shared<BenchArguments>();
   CLI::App* command = app.add_subcommand(
       "bench",
-      "Trace the same images through a kdtrace tree (default: fast with --termination-factor 1 --extra-depth 0, "
-      "the quickest trace measured) and through Embree, and compare");
+      "Trace the same images through a kdtrace tree (default: fast with --termination-factor 1 --extra-depth 0 "
+      "--empty-bonus 0.3, the quickest trace measured) and through Embree, and compare");
   command->add_option("--scenes", a->scenes, "teapot, teapot-100k, teapot-1.6m, dragon, or OBJ/PLY files")
       ->capture_default_str();
   command->add_option("--dragon", a->dragon, "the Stanford dragon (scripts/bench fetches it)")->capture_default_str();

@@ -149,10 +149,11 @@ TEST_F(KdtraceCommand, BenchReportsEverySystemsFigures) {
   }
   EXPECT_EQ(engine_rows, 6);  // single rays, 4- and 8-wide packets, 1 and 2 threads
   EXPECT_NE(result.out.find("teapot: 6320 triangles"), std::string::npos) << result.out;
-  // By default fast without its refinement beyond the greedy SAH.
+  // By default fast without its refinement beyond the greedy SAH, with a larger empty bonus.
   EXPECT_EQ(bench["accelerator"]["name"], "fast");
   EXPECT_FLOAT_EQ(bench["accelerator"]["termination_factor"].get<float>(), 1.0f);
   EXPECT_EQ(bench["accelerator"]["extra_depth"], 0);
+  EXPECT_FLOAT_EQ(bench["accelerator"]["empty_bonus"].get<float>(), 0.3f);
 }
 
 TEST_F(KdtraceCommand, BenchTakesTheTreesOptionsButNotBruteForce) {
