@@ -6,13 +6,14 @@ the assignment's remarks switched on in turn, up to the fastest preset.
 Runs build/kdtrace for each step, prints a Markdown table and, with --readme,
 writes it into README.md between the ladder markers.
 
-    scripts/ladder.py [--readme] [--repeat N]
+    scripts/ladder.py [--readme] [--rounds N]
 """
 
 import argparse
 import json
 import os
 import re
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -35,10 +36,11 @@ STEPS = [
                              "--straddle", "clip", "--split", "sah", "--leaf-size", "1"]),
     ("fast", ["--accel", "fast"]),
 ]
-# fast's refinement beyond the greedy SAH, taken away again: what the
-# target of 3 tests per hit costs in trace time.
-TRADE_OFF = ("fast, greedy SAH (termination factor 1, no extra depth)",
-             ["--accel", "fast", "--termination-factor", "1", "--extra-depth", "0"])
+# What the target of 3 tests per hit costs in trace time: the benchmark's
+# quickest tree, fast without its refinement beyond the greedy SAH and with
+# a larger empty bonus.
+TRADE_OFF = ("quickest (bench): fast, termination factor 1, no extra depth, empty bonus 0.3",
+             ["--accel", "fast", "--termination-factor", "1", "--extra-depth", "0", "--empty-bonus", "0.3"])
 
 
 def cpu_name():
@@ -84,19 +86,29 @@ def table(rows):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--readme", action="store_true", help="write the table into README.md")
-    parser.add_argument("--repeat", type=int, default=15,
-                        help="timed traces per step, the median reported (brute force: 3)")
+    parser.add_argument("--rounds", type=int, default=5,
+                        help="rounds over all steps, so that the machine's changing load spreads over all "
+                             "of them; each round times 3 traces per step (brute force: one round)")
     arguments = parser.parse_args()
     if not os.access(KDTRACE, os.X_OK):
         sys.exit("ladder.py: build/kdtrace is missing: run scripts/setup first")
+    steps = STEPS + [TRADE_OFF]
+    times = {name: [] for name, _ in steps}
     with tempfile.TemporaryDirectory() as directory:
         rows = []
-        for name, options in STEPS + [TRADE_OFF]:
-            repeat = 3 if "brute" in options else arguments.repeat
-            rows.append((name, measure(options, repeat, directory)))
-            print("measured: " + name, file=sys.stderr)
-    text = ("Measured on %s, one thread; trace times are medians of %d runs (brute force: 3).\n\n%s"
-            % (cpu_name(), arguments.repeat, table(rows)))
+        for round_number in range(arguments.rounds):
+            for name, options in steps:
+                if "brute" in options and round_number > 0:
+                    continue
+                s = measure(options, 3, directory)
+                times[name].append(s["trace_seconds"])
+                if round_number == 0:
+                    rows.append((name, s))
+            print("measured: round %d" % (round_number + 1), file=sys.stderr)
+    for name, s in rows:
+        s["trace_seconds"] = statistics.median(times[name])
+    text = ("Measured on %s, one thread; trace times are medians over %d rounds of the steps in turn, each the "
+            "median of 3 traces (brute force: one round).\n\n%s" % (cpu_name(), arguments.rounds, table(rows)))
     print(text)
     if arguments.readme:
         readme_path = os.path.join(ROOT, "README.md")
