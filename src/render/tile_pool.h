@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <atomic>
 #include <functional>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -36,15 +37,16 @@ auto forEachTile(int width, int height, int threads, MakeState make_state, Work 
                  const std::function<void(double)>& progress = {}) {
   using State = decltype(make_state());
   struct alignas(64) Padded {
-    State state;
+    std::optional<State> state;
   };
   const std::vector<Tile> tiles = imageTiles(width, height);
-  std::vector<Padded> states;
-  states.reserve(static_cast<std::size_t>(threads));
-  for (int i = 0; i < threads; ++i) states.push_back(Padded{make_state()});
+  std::vector<Padded> states(static_cast<std::size_t>(threads));
   std::atomic<std::size_t> next{0};
   auto run = [&](int thread) {
-    State& state = states[static_cast<std::size_t>(thread)].state;
+    // Each thread makes its own state: the making (a mailbox of a stamp per
+    // triangle, say) is shared out too, and its memory is first touched by
+    // the thread that uses it.
+    State& state = states[static_cast<std::size_t>(thread)].state.emplace(make_state());
     for (std::size_t t; (t = next.fetch_add(1, std::memory_order_relaxed)) < tiles.size();) {
       work(tiles[t], state);
       if (thread == 0 && progress) progress(double(std::min(next.load(), tiles.size())) / tiles.size());
@@ -55,7 +57,7 @@ auto forEachTile(int width, int height, int threads, MakeState make_state, Work 
   run(0);
   for (std::thread& t : pool) t.join();
   std::vector<State> result;
-  for (Padded& p : states) result.push_back(std::move(p.state));
+  for (Padded& p : states) result.push_back(std::move(*p.state));
   return result;
 }
 
