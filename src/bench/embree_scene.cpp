@@ -123,15 +123,16 @@ template <int Width>
 void EmbreePacketWorker<Width>::traceTile(const Tile& tile, const Camera& camera, const CourseLighting& lighting,
                                           ImageCounts& counts) {
   using Packet = EmbreePacket<Width>;
-  for (int x = tile.x0; x < tile.x1; ++x) {
-    for (int y0 = tile.y0; y0 < tile.y1; y0 += Width) {
+  using Block = PacketBlock<Width>;
+  for (int x0 = tile.x0; x0 < tile.x1; x0 += Block::kColumns) {
+    for (int y0 = tile.y0; y0 < tile.y1; y0 += Block::kRows) {
       alignas(32) int valid[Width];
       alignas(32) typename Packet::RayHit primary;
       Ray rays[Width];
       for (int i = 0; i < Width; ++i) {
-        int y = y0 + i;
-        valid[i] = y < tile.y1 ? -1 : 0;
-        rays[i] = camera.primaryRay(x, std::min(y, tile.y1 - 1));
+        int x, y;
+        valid[i] = Block::pixel(tile, x0, y0, i, x, y) ? -1 : 0;
+        rays[i] = camera.primaryRay(x, y);
         setLane(primary.ray, i, rays[i], std::numeric_limits<float>::infinity());
         primary.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
       }

@@ -37,8 +37,8 @@ private:
   RTCScene scene_;
 };
 
-// Traces a tile in packets of Width (4 or 8) pixels of a column, the shadow
-// rays of a packet's hits as a packet again.
+// Traces a tile in blocks of Width (4 or 8) pixels (PacketBlock), the
+// shadow rays of a packet's hits as a packet again.
 template <int Width>
 class EmbreePacketWorker {
 public:

@@ -1,6 +1,6 @@
 #pragma once
-// The engine's packets in the benchmark: a tile in packets of 4 or 8 pixels
-// of a column, the shadow rays of a packet's hits as a packet again, as the
+// The engine's packets in the benchmark: a tile in blocks of 4 or 8 pixels
+// (PacketBlock), the shadow rays of a packet's hits as a packet again, as the
 // Embree packet worker does.
 
 #include "accel/kd/kd_packet_tracer.h"
@@ -15,15 +15,17 @@ public:
 
   void traceTile(const Tile& tile, const Camera& camera, const CourseLighting& lighting, ImageCounts& counts) {
     constexpr int kWidth = Lanes::kWidth;
-    for (int x = tile.x0; x < tile.x1; ++x) {
-      for (int y0 = tile.y0; y0 < tile.y1; y0 += kWidth) {
+    using Block = PacketBlock<kWidth>;
+    for (int x0 = tile.x0; x0 < tile.x1; x0 += Block::kColumns) {
+      for (int y0 = tile.y0; y0 < tile.y1; y0 += Block::kRows) {
         std::array<Ray, kWidth> rays, shadows;
         std::array<bool, kWidth> active, found{}, shadowed{};
         std::array<Hit, kWidth> hits;
         std::array<float, kWidth> light_end;
         for (int i = 0; i < kWidth; ++i) {
-          active[i] = y0 + i < tile.y1;
-          rays[i] = camera.primaryRay(x, active[i] ? y0 + i : y0);
+          int x, y;
+          active[i] = Block::pixel(tile, x0, y0, i, x, y);
+          rays[i] = camera.primaryRay(x, y);
         }
         tracer_.nearest(rays, active, found, hits);
         for (int i = 0; i < kWidth; ++i) {

@@ -15,6 +15,24 @@ struct ImageCounts {
   std::uint64_t occluded = 0;
 };
 
+// The pixels of a packet of Width rays: a block two columns wide (2 x 2 or
+// 2 x 4), more alike in direction than a column of Width. lane i lies at
+// (x0 + i / rows, y0 + i % rows).
+template <int Width>
+struct PacketBlock {
+  static constexpr int kColumns = 2, kRows = Width / kColumns;
+
+  // The lane's pixel, and whether it lies in the tile (a lane outside
+  // repeats the block's first pixel, inactive).
+  static bool pixel(const Tile& tile, int x0, int y0, int lane, int& x, int& y) {
+    x = x0 + lane / kRows;
+    y = y0 + lane % kRows;
+    const bool inside = x < tile.x1 && y < tile.y1;
+    if (!inside) x = x0, y = y0;
+    return inside;
+  }
+};
+
 // make_worker() gives each thread a worker with
 //   void traceTile(const Tile&, const Camera&, const CourseLighting&, ImageCounts&)
 template <typename MakeWorker>
