@@ -4,8 +4,8 @@ namespace kdtrace {
 
 void addAcceleratorOptions(CLI::App& command, AcceleratorArguments& a) {
   command.add_option("--accel", a.accel,
-                     "brute (every triangle), classic (the assignment's tree), fast (the best "
-                     "measured tree) or kd (the assignment's tree refined by the options below)")
+                     "brute (every triangle), classic (the assignment's tree), fast (the fewest tests "
+                     "measured, at most 3 per hit) or kd (the assignment's tree refined by the options below)")
       ->check(CLI::IsMember({"brute", "classic", "fast", "kd"}))
       ->capture_default_str();
   command.add_option("--split", a.split, "k-d tree split: middle (of the longest axis) or sah")

@@ -63,7 +63,9 @@ struct KdTreeOptions {
 
 // The assignment's tree, exactly.
 KdTreeOptions classicOptions();
-// The best combination measured on the course scene.
+// The best combination measured on the course scene: the fewest tests (at
+// most 3 per hit or occluded shadow ray) at a trace time close to the
+// quickest tree's.
 KdTreeOptions fastOptions();
 
 std::string toString(SplitMethod);
