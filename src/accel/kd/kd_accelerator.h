@@ -179,9 +179,10 @@ private:
   // Cells: the split plane cuts the ray's interval. Returns how many
   // children to visit (0, 1, or 2 with far to be pushed) and moves current
   // to the first of them. Within a relative slack of the plane both are
-  // visited, so rounding never skips a cell the ray touches.
-  [[gnu::always_inline]] int chooseBySplit(const KdNode& node, TraversalEntry& current, const Ray& ray, const Vec3& inverse_direction,
-                    TraversalEntry& far) const {
+  // visited, so rounding never skips a cell the ray touches. Always inlined:
+  // called as a function, current and far would live in memory.
+  [[gnu::always_inline]] int chooseBySplit(const KdNode& node, TraversalEntry& current, const Ray& ray,
+                                           const Vec3& inverse_direction, TraversalEntry& far) const {
     const int axis = node.axis();
     const float origin = ray.origin[axis];
     if (origin == node.split) return chooseFromPlane(node, current, ray.direction[axis], far);
