@@ -1,8 +1,8 @@
 // kdtrace bench: the engine's quickest k-d tree (unless the options say
-// otherwise) against Embree on the same scenes, camera and rays. Every image is the course's: one primary ray
-// per pixel and one shadow ray per hit. The systems take turns run after
-// run, so that the machine's changing load spreads over all of them, and
-// each figure is the median of the runs.
+// otherwise) against Embree on the same scenes, camera and rays. Every
+// image is the course's: one primary ray per pixel and one shadow ray per
+// hit. The systems take turns run after run, so that the machine's changing
+// load spreads over all of them, and each figure is the median of the runs.
 
 #include "bench/engine_packet_worker.h"
 #include "bench/engine_queries.h"

@@ -14,12 +14,16 @@ struct Polygon {
 };
 
 // Keeps the part of the polygon on the side of the plane x[axis] = position
-// where sign * (x[axis] - position) >= 0.
-Polygon clip(const Polygon& in, int axis, float position, float sign) {
+// where sign * (x[axis] - position) >= 0. A polygon wholly on that side is
+// left as it is, without a copy: a straddler mostly crosses one or two of a
+// cell's six planes.
+void clip(Polygon& polygon, int axis, float position, float sign) {
+  const auto outside = [&](const Vec3& p) { return sign * (p[axis] - position) < 0; };
+  if (std::none_of(polygon.corners.begin(), polygon.corners.begin() + polygon.size, outside)) return;
   Polygon out;
-  for (int i = 0; i < in.size; ++i) {
-    const Vec3& p = in.corners[i];
-    const Vec3& q = in.corners[(i + 1) % in.size];
+  for (int i = 0; i < polygon.size; ++i) {
+    const Vec3& p = polygon.corners[i];
+    const Vec3& q = polygon.corners[(i + 1) % polygon.size];
     float dp = sign * (p[axis] - position), dq = sign * (q[axis] - position);
     if (dp >= 0) out.corners[out.size++] = p;
     if ((dp < 0 && dq > 0) || (dp > 0 && dq < 0)) {
@@ -28,21 +32,7 @@ Polygon clip(const Polygon& in, int axis, float position, float sign) {
       out.corners[out.size++] = crossing;
     }
   }
-  return out;
-}
-
-// Whether the whole polygon lies on the kept side of the plane, which then
-// leaves it as it is.
-bool inside(const Polygon& polygon, int axis, float position, float sign) {
-  for (int i = 0; i < polygon.size; ++i)
-    if (sign * (polygon.corners[i][axis] - position) < 0) return false;
-  return true;
-}
-
-// Clips against the plane unless the polygon lies wholly on its kept side
-// (a straddler mostly crosses one or two of a cell's six planes).
-void clipIfCrossing(Polygon& polygon, int axis, float position, float sign) {
-  if (polygon.size > 0 && !inside(polygon, axis, position, sign)) polygon = clip(polygon, axis, position, sign);
+  polygon = out;
 }
 
 }  // namespace
@@ -51,8 +41,8 @@ Bounds3 clippedBounds(const std::array<Vec3, 3>& triangle, const Bounds3& box) {
   Polygon polygon;
   for (const Vec3& p : triangle) polygon.corners[polygon.size++] = p;
   for (int axis = 0; axis < 3; ++axis) {
-    clipIfCrossing(polygon, axis, box.lo[axis], 1);
-    clipIfCrossing(polygon, axis, box.hi[axis], -1);
+    clip(polygon, axis, box.lo[axis], 1);
+    clip(polygon, axis, box.hi[axis], -1);
   }
   if (polygon.size == 0) return Bounds3();
   Bounds3 bounds;

@@ -119,7 +119,7 @@ public:
     EventLists events;
     for (const KdReference& r : initialReferences(soup_, scene_box)) addEvents(r.triangle, r.bounds, events);
     for (auto& list : events) std::sort(list.begin(), list.end());
-    buildNode(events, scene_box, Lineage{0, 0, ReferenceShare::whole(soup_.size())});
+    buildNode(events, scene_box, Lineage{0, 0, ReferenceShare::whole(soup_.size())}, countOf(events[0]));
     return writer_.finish();
   }
 
@@ -144,9 +144,9 @@ private:
                                                   [](const Event& e) { return e.type != kEnd; }));
   }
 
-  void buildNode(EventLists& events, const Bounds3& box, Lineage lineage) {
+  // count: the node's triangles, countOf(events[0]).
+  void buildNode(EventLists& events, const Bounds3& box, Lineage lineage, std::size_t count) {
     std::uint32_t node = writer_.addNode(box);
-    std::size_t count = countOf(events[0]);
     Split split;
     if (count >= options_.leaf_size && lineage.depth < depth_limit_) split = bestSplit(events, box, count);
     if (!worthSplitting(split, count, lineage)) {
@@ -171,17 +171,17 @@ private:
       // The above subtree on a thread of its own, with its own writer and
       // classification marks, appended once the below subtree is written:
       // the same layout as one thread writes.
-      auto above_subtree = std::async(std::launch::async, [this, &above, above_cell, l = child(above_count)] {
+      auto above_subtree = std::async(std::launch::async, [this, &above, above_cell, above_count, l = child(above_count)] {
         SahBuilder builder(soup_, options_, fork_levels_);
-        builder.buildChild(above, above_cell, l);
+        builder.buildChild(above, above_cell, l, above_count);
         return builder.writer_.subtree();
       });
-      buildChild(below, below_cell, child(below_count));
+      buildChild(below, below_cell, child(below_count), below_count);
       above_node = writer_.appendSubtree(above_subtree.get());
     } else {
-      buildChild(below, below_cell, child(below_count));
+      buildChild(below, below_cell, child(below_count), below_count);
       above_node = writer_.nodeCount();
-      buildChild(above, above_cell, child(above_count));
+      buildChild(above, above_cell, child(above_count), above_count);
     }
     writer_.makeInner(node, split.axis, split.position, above_node);
   }
@@ -202,7 +202,7 @@ private:
     return split.cost < options_.termination_factor * leaf_cost && lineage.costly_splits <= kCostlySplits;
   }
 
-  void buildChild(EventLists& events, const Bounds3& cell, Lineage lineage) {
+  void buildChild(EventLists& events, const Bounds3& cell, Lineage lineage, std::size_t count) {
     Bounds3 box = cell;
     if (options_.bounds == ChildBounds::tight) {
       // The events are sorted: each axis's first and last give the box.
@@ -212,7 +212,7 @@ private:
         box.hi[axis] = std::min(cell.hi[axis], events[axis].back().position);
       }
     }
-    buildNode(events, box, lineage);
+    buildNode(events, box, lineage, count);
   }
 
   // The references the children hold between them when below and above
