@@ -26,6 +26,7 @@ template <bool Enabled>
 struct Counter {
   TraceCounts counts;
   void test() { ++counts.intersection_tests; }
+  void tests(unsigned n) { counts.intersection_tests += n; }
   void found() { ++counts.intersections_found; }
   void step() { ++counts.traversal_steps; }
   void leaf() { ++counts.leaves_visited; }
@@ -35,6 +36,7 @@ template <>
 struct Counter<false> {
   TraceCounts counts;  // stays zero
   void test() {}
+  void tests(unsigned) {}
   void found() {}
   void step() {}
   void leaf() {}

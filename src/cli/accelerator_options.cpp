@@ -36,6 +36,8 @@ void addAcceleratorOptions(CLI::App& command, AcceleratorArguments& a) {
                      "SAH: a node becomes a leaf when splitting costs this many times the leaf "
                      "(default 1; fast: 1.3, which lets leaves hug the surface)")
       ->check(CLI::Range(0.5f, 10.0f));
+  command.add_flag("--leaf-blocks", a.leaf_blocks,
+                   "leaves as blocks of four triangles, tested at once with --test moller-trumbore");
 }
 
 AcceleratorChoice finishChoice(const AcceleratorArguments& a) {
@@ -58,6 +60,7 @@ AcceleratorChoice finishChoice(const AcceleratorArguments& a) {
   if (a.intersection_cost > 0) kd.intersection_cost = a.intersection_cost;
   if (a.empty_bonus >= 0) kd.empty_bonus = a.empty_bonus;
   if (a.termination_factor > 0) kd.termination_factor = a.termination_factor;
+  if (a.leaf_blocks) kd.leaf_blocks = true;
   return choice;
 }
 

@@ -39,10 +39,11 @@ struct RenderArguments {
   AcceleratorArguments accelerator;
 };
 
-TriangleTestKind testKind(const std::string& name) {
-  return name == "plain" ? TriangleTestKind::plain
-         : name == "watertight" ? TriangleTestKind::watertight
-                                : TriangleTestKind::optimized;
+TriangleTestKind testKind(const std::string& test) {
+  for (TriangleTestKind kind : {TriangleTestKind::plain, TriangleTestKind::optimized, TriangleTestKind::watertight,
+                                TriangleTestKind::moller_trumbore})
+    if (name(kind) == test) return kind;
+  return TriangleTestKind::optimized;
 }
 
 Bounds3 meshBounds(const Mesh& mesh) {
@@ -144,8 +145,9 @@ void addRenderCommand(CLI::App& app) {
                       "course (the course's camera and light) or auto (frames the scene); "
                       "default: course for the built-in teapot, auto otherwise")
       ->check(CLI::IsMember({"course", "auto"}));
-  command->add_option("--test", a->test, "ray/triangle test: plain, optimized (the course's) or watertight")
-      ->check(CLI::IsMember({"plain", "optimized", "watertight"}))
+  command->add_option("--test", a->test, "ray/triangle test: plain, optimized (the course's), watertight or moller-trumbore "
+                      "(the one the leaves' blocks of four use)")
+      ->check(CLI::IsMember({"plain", "optimized", "watertight", "moller-trumbore"}))
       ->capture_default_str();
   addAcceleratorOptions(*command, a->accelerator);
   command->add_option("-o,--out", a->output, "image to write: .png, .ppm or .bmp")->capture_default_str();

@@ -40,6 +40,7 @@ nlohmann::ordered_json configuration(const AcceleratorChoice& choice) {
   c["intersection_cost"] = decimal(kd.intersection_cost);
   c["empty_bonus"] = decimal(kd.empty_bonus);
   c["termination_factor"] = decimal(kd.termination_factor);
+  c["leaf_blocks"] = kd.leaf_blocks;
   c["build_threads"] = kd.build_threads;
   return c;
 }
@@ -73,7 +74,7 @@ nlohmann::ordered_json toJson(const RenderReport& r) {
   j["nodes"] = r.tree ? r.tree->nodes.size() : 0;
   j["leaves"] = r.tree ? r.tree->leaves : 0;
   j["max_depth"] = r.tree ? r.tree->max_depth : 0;
-  j["tree_references"] = r.tree ? r.tree->triangle_indices.size() : 0;
+  j["tree_references"] = r.tree ? r.tree->references : 0;
   j["tree_bytes"] = r.tree ? r.tree->bytes() : 0;
   return j;
 }
@@ -91,7 +92,7 @@ void printTable(const RenderReport& r, std::ostream& out) {
   };
   if (r.tree) {
     rows.push_back({"tree", grouped(r.tree->nodes.size()) + " nodes, " + grouped(r.tree->leaves) + " leaves, depth " +
-                                std::to_string(r.tree->max_depth) + ", " + grouped(r.tree->triangle_indices.size()) +
+                                std::to_string(r.tree->max_depth) + ", " + grouped(r.tree->references) +
                                 " references, " + grouped(r.tree->bytes()) + " bytes"});
     rows.push_back({"build time", fixed(r.build_seconds * 1000, 1) + " ms"});
   }

@@ -15,6 +15,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
 #include <sstream>
 
@@ -86,8 +87,12 @@ TEST_P(KdEquivalence, EveryVariantAnswersAsBruteForce) {
 
 INSTANTIATE_TEST_SUITE_P(Tests, KdEquivalence,
                          ::testing::Values(TriangleTestKind::plain, TriangleTestKind::optimized,
-                                           TriangleTestKind::watertight),
-                         [](const auto& info) { return std::string(name(info.param)); });
+                                           TriangleTestKind::watertight, TriangleTestKind::moller_trumbore),
+                         [](const auto& info) {
+                           std::string test(name(info.param));
+                           std::replace(test.begin(), test.end(), '-', '_');  // gtest's names allow no '-'
+                           return test;
+                         });
 
 }  // namespace
 }  // namespace kdtrace::testing

@@ -7,18 +7,20 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <map>
 
 namespace kdtrace::testing {
 namespace {
 
 // The builders' variants: the traversal does not change a tree, so each
-// is taken once, with the recursive traversal (the fast presets exist only
-// with the ordered one).
+// is taken once, with the recursive traversal (the fast presets and the
+// trees with leaf blocks exist only with the ordered one).
 std::vector<KdTreeOptions> builderVariants() {
   std::vector<KdTreeOptions> variants;
   for (const KdTreeOptions& options : allKdVariants())
-    if (options.traversal == Traversal::recursive || options.termination_factor != 1) variants.push_back(options);
+    if (options.traversal == Traversal::recursive || options.termination_factor != 1 || options.leaf_blocks)
+      variants.push_back(options);
   return variants;
 }
 
@@ -65,10 +67,63 @@ TEST(KdStructure, EveryHittableTriangleIsStoredAndDegenerateInputStaysBounded) {
         if (!zero_area) EXPECT_GE(stored[i], 1) << "triangle " << i << " is lost";
         if (options.straddle == StraddlePolicy::node) EXPECT_EQ(stored[i], 1) << "triangle " << i;
       }
-      EXPECT_LE(tree.triangle_indices.size(), std::max<std::size_t>(16 * scene.soup.size(), 1u << 20) + 1024);
+      EXPECT_LE(tree.references, std::max<std::size_t>(16 * scene.soup.size(), 1u << 20) + 1024);
       EXPECT_LT(tree.max_depth, 200u);
     }
   }
+}
+
+// With leaf blocks every leaf's run begins a block, the blocks hold the
+// run's triangles, corner and edges exact, and the lanes no run covers hold
+// NaN, which no ray hits.
+TEST(KdStructure, LeafBlocksHoldEachLeafsTrianglesFromABlocksStart) {
+  for (const NamedScene& scene : differentialScenes()) {
+    for (const KdTreeOptions& options : builderVariants()) {
+      if (!options.leaf_blocks) continue;
+      SCOPED_TRACE(scene.name + ", " + describe(options));
+      const KdTree tree = buildKdTree(scene.soup, options);
+      ASSERT_EQ(tree.leaf_blocks.size(), (tree.triangle_indices.size() + 3) / 4);
+      std::vector<bool> covered(4 * tree.leaf_blocks.size(), false);
+      for (const KdNode& node : tree.nodes) {
+        if (!node.isLeaf() || node.leafTriangles().count == 0) continue;
+        const TriangleRun run = node.leafTriangles();
+        EXPECT_EQ(run.first % 4, 0u);
+        for (std::uint32_t i = run.first; i < run.first + run.count; ++i) {
+          covered[i] = true;
+          const TriangleBlock4& block = tree.leaf_blocks[i / 4];
+          const int lane = static_cast<int>(i % 4);
+          const std::uint32_t triangle = tree.triangle_indices[i];
+          ASSERT_EQ(block.triangle[lane], triangle);
+          const auto& c = scene.soup.corners[triangle];
+          for (int axis = 0; axis < 3; ++axis) {
+            EXPECT_EQ(block.a[axis][lane], c[0][axis]);
+            EXPECT_EQ(block.e1[axis][lane], c[1][axis] - c[0][axis]);
+            EXPECT_EQ(block.e2[axis][lane], c[2][axis] - c[0][axis]);
+          }
+        }
+      }
+      for (std::size_t i = 0; i < covered.size(); ++i)
+        if (!covered[i]) EXPECT_TRUE(std::isnan(tree.leaf_blocks[i / 4].a[0][i % 4])) << "lane " << i;
+    }
+  }
+}
+
+// Leaves of up to four triangles cost one block test, so the SAH makes
+// fewer, fuller leaves.
+TEST(KdStructure, LeafBlocksMakeFewerFullerLeaves) {
+  const TriangleSoup teapot(makeTeapot(10));
+  KdTreeOptions options = fastOptions();
+  options.termination_factor = 1;  // the greedy SAH
+  const KdTree single = buildKdTree(teapot, options);
+  options.leaf_blocks = true;
+  const KdTree blocked = buildKdTree(teapot, options);
+  EXPECT_LT(blocked.nodes.size(), single.nodes.size() * 3 / 4);
+  const auto per_leaf = [](const KdTree& tree) {
+    std::size_t full = 0;
+    for (const KdNode& node : tree.nodes) full += node.isLeaf() && node.leafTriangles().count > 0;
+    return static_cast<double>(tree.references) / static_cast<double>(full);
+  };
+  EXPECT_GT(per_leaf(blocked), 1.5 * per_leaf(single));
 }
 
 TEST(KdStructure, ClassicMatchesTheAssignmentsLeafBound) {

@@ -14,8 +14,11 @@
 #include "accel/kd/kd_tree.h"
 #include "accel/query_context.h"
 #include "accel/triangle_soup.h"
+#include "geometry/moller_trumbore_test.h"
 
+#include <algorithm>
 #include <limits>
+#include <type_traits>
 
 namespace kdtrace {
 
@@ -90,6 +93,57 @@ private:
     return false;
   }
 
+  // A leaf's triangles: by blocks of four where the tree has them and the
+  // test is theirs, otherwise one by one.
+  template <typename Test, bool AnyHit, bool Counting>
+  bool testLeaf(TriangleRun run, Search<Test>& search, Hit& nearest, QueryContext<Counting>& context) const {
+    if constexpr (std::is_same_v<Test, MollerTrumboreTest>) {
+      if (!tree_.leaf_blocks.empty()) return testBlocks<AnyHit>(run, search, nearest, context);
+    }
+    return testTriangles<Test, AnyHit>(run, search, nearest, context);
+  }
+
+  // One SSE test per block of four. The hits of a block are then taken in
+  // lane order, as the triangles would be one by one: a lane whose hit lies
+  // beyond one found before it in the block is passed over. A repeated
+  // triangle (straddlers lie in several leaves) is tested again rather
+  // than looked up in the mailbox: a test of four costs less.
+  template <bool AnyHit, bool Counting>
+  bool testBlocks(TriangleRun run, Search<MollerTrumboreTest>& search, Hit& nearest,
+                  QueryContext<Counting>& context) const {
+    constexpr std::uint32_t kWidth = TriangleBlock4::kWidth;
+    const std::uint32_t end = run.first + run.count;
+    for (std::uint32_t first = run.first; first < end; first += kWidth) {
+      const TriangleBlock4& block = tree_.leaf_blocks[first / kWidth];
+      context.counter.tests(std::min(kWidth, end - first));
+      Lanes4 t, u, v;
+      const int mask = block.intersect(search.prepared.four, search.t_max, t, u, v);
+      if (mask == 0) continue;
+      if (AnyHit) {
+        context.counter.found();
+        search.found = true;
+        return true;
+      }
+      alignas(16) float ts[kWidth], us[kWidth], vs[kWidth];
+      t.store(ts);
+      u.store(us);
+      v.store(vs);
+      for (std::uint32_t lane = 0; lane < kWidth; ++lane) {
+        if (!(mask >> lane & 1)) continue;
+        context.counter.found();
+        const std::uint32_t triangle = block.triangle[lane];
+        if (!(ts[lane] <= search.t_max) ||
+            !replacesNearest(search.found, ts[lane], search.t_max, triangle, nearest.triangle))
+          continue;
+        nearest = MollerTrumboreTest::hitFrom(ts[lane], us[lane], vs[lane]);
+        nearest.triangle = triangle;
+        search.t_max = ts[lane];
+        search.found = true;
+      }
+    }
+    return false;
+  }
+
   // The assignment's search. Box tests ignore the nearest hit so far, as the
   // course's do, so that both count the same intersection tests.
   template <typename Test, bool AnyHit, bool Counting>
@@ -107,6 +161,7 @@ private:
           visitRecursively<Test, AnyHit>(node.aboveChild(), ray, search, nearest, context))
         return true;
     }
+    if (node.isLeaf()) return testLeaf<Test, AnyHit>(node.leafTriangles(), search, nearest, context);
     return testTriangles<Test, AnyHit>(tree_.ownTriangles(index), search, nearest, context);
   }
 
@@ -163,7 +218,7 @@ private:
       if (reached_leaf) {
         context.counter.leaf();
         const TriangleRun run = tree_.nodes[current.node].leafTriangles();
-        if (run.count > 0 && testTriangles<Test, AnyHit>(run, search, nearest, context)) return;
+        if (run.count > 0 && testLeaf<Test, AnyHit>(run, search, nearest, context)) return;
       }
       // The next waiting node that can still hold a nearer hit. Nodes on
       // the stack mostly come front to back, but not always (a ray in a

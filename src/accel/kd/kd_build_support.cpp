@@ -47,7 +47,14 @@ TriangleRun KdTreeWriter::appendTriangles(const std::vector<KdReference>& refere
   TriangleRun run{static_cast<std::uint32_t>(tree_.triangle_indices.size()),
                   static_cast<std::uint32_t>(references.size())};
   for (const KdReference& r : references) tree_.triangle_indices.push_back(r.triangle);
+  tree_.references += references.size();
   return run;
+}
+
+void KdTreeWriter::alignToBlock() {
+  if (!tree_.options.leaf_blocks || tree_.triangle_indices.empty()) return;
+  while (tree_.triangle_indices.size() % TriangleBlock4::kWidth != 0)
+    tree_.triangle_indices.push_back(tree_.triangle_indices.back());
 }
 
 void KdTreeWriter::setInnerTriangles(std::uint32_t node, const std::vector<KdReference>& references) {
@@ -58,12 +65,14 @@ void KdTreeWriter::setInnerTriangles(std::uint32_t node, const std::vector<KdRef
 
 void KdTreeWriter::makeLeaf(std::uint32_t node, const std::vector<KdReference>& references,
                             unsigned depth) {
+  if (!references.empty()) alignToBlock();
   tree_.nodes[node].makeLeaf(appendTriangles(references));
   ++tree_.leaves;
   tree_.max_depth = std::max(tree_.max_depth, depth);
 }
 
 std::uint32_t KdTreeWriter::appendSubtree(KdTree&& subtree) {
+  alignToBlock();
   const auto base_node = static_cast<std::uint32_t>(tree_.nodes.size());
   const auto base_reference = static_cast<std::uint32_t>(tree_.triangle_indices.size());
   for (KdNode node : subtree.nodes) {
@@ -85,6 +94,7 @@ std::uint32_t KdTreeWriter::appendSubtree(KdTree&& subtree) {
   tree_.triangle_indices.insert(tree_.triangle_indices.end(), subtree.triangle_indices.begin(),
                                 subtree.triangle_indices.end());
   tree_.leaves += subtree.leaves;
+  tree_.references += subtree.references;
   tree_.max_depth = std::max(tree_.max_depth, subtree.max_depth);
   return base_node;
 }
@@ -99,6 +109,20 @@ KdTree KdTreeWriter::finish() {
 
 void KdTreeWriter::makeInner(std::uint32_t node, int axis, float split, std::uint32_t above_child) {
   tree_.nodes[node].makeInner(axis, split, above_child);
+}
+
+std::vector<TriangleBlock4> makeLeafBlocks(const KdTree& tree, const TriangleSoup& soup) {
+  constexpr std::uint32_t kWidth = TriangleBlock4::kWidth;
+  std::vector<TriangleBlock4> blocks((tree.triangle_indices.size() + kWidth - 1) / kWidth);
+  for (const KdNode& node : tree.nodes) {
+    if (!node.isLeaf()) continue;
+    const TriangleRun run = node.leafTriangles();
+    for (std::uint32_t i = run.first; i < run.first + run.count; ++i) {
+      const std::uint32_t triangle = tree.triangle_indices[i];
+      blocks[i / kWidth].set(static_cast<int>(i % kWidth), triangle, soup.corners[triangle]);
+    }
+  }
+  return blocks;
 }
 
 Bounds3 tightBox(const std::vector<KdReference>& references, const Bounds3& cell) {

@@ -82,9 +82,16 @@ public:
 
 private:
   TriangleRun appendTriangles(const std::vector<KdReference>& references);
+  // With leaf blocks: pads the references so that the next run begins a
+  // block.
+  void alignToBlock();
 
   KdTree tree_;
 };
+
+// The leaves' triangles as blocks of four (KdTreeOptions::leaf_blocks),
+// block k holding triangle_indices[4k, 4k + 4) where a run covers them.
+std::vector<TriangleBlock4> makeLeafBlocks(const KdTree& tree, const TriangleSoup& soup);
 
 // The box of the references, within the cell.
 Bounds3 tightBox(const std::vector<KdReference>& references, const Bounds3& cell);

@@ -4,6 +4,7 @@
 // walk the tree. Each improvement the assignment's remarks name is one of
 // them, so its effect can be measured alone.
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 
@@ -54,11 +55,23 @@ struct KdTreeOptions {
   // diagonal of the cell, so that leaves hug the surface more closely.
   float termination_factor = 1.0f;
 
+  // Leaves as blocks of four triangles, precomputed for one SSE test of a
+  // ray against all four (Möller-Trumbore; other tests take the leaves'
+  // triangles one by one). The SAH then counts a leaf's tests in blocks, so
+  // that leaves of up to four triangles cost what one does.
+  bool leaf_blocks = false;
+
   // Threads building subtrees of the SAH tree (0: all cores). The tree is
   // the same, node for node, whatever the number.
   unsigned build_threads = 0;
 
   bool usesMailbox() const { return straddle != StraddlePolicy::node; }
+
+  // The tests a leaf of this many triangles costs: one per block of four
+  // with leaf blocks.
+  float leafTests(std::size_t triangles) const {
+    return static_cast<float>(leaf_blocks ? (triangles + 3) / 4 : triangles);
+  }
 };
 
 // The assignment's tree, exactly.

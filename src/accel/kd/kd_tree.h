@@ -6,6 +6,7 @@
 
 #include "accel/kd/kd_options.h"
 #include "geometry/bounds3.h"
+#include "geometry/triangle_block.h"
 
 #include <cstdint>
 #include <vector>
@@ -55,11 +56,16 @@ struct KdTree {
   // Each node's box (its cell, or its tight box) where the traversal needs
   // them: recursive, or tight bounds. Otherwise the root's alone.
   std::vector<Bounds3> boxes;
+  // With leaf blocks each leaf's run begins at a multiple of four, so that
+  // leaf_blocks[first / 4] onwards hold its triangles; the gaps between
+  // runs repeat a triangle and belong to no run.
   std::vector<std::uint32_t> triangle_indices;
+  std::vector<TriangleBlock4> leaf_blocks;
 
   // Figures of the build.
   unsigned max_depth = 0;
   std::size_t leaves = 0;
+  std::size_t references = 0;  // triangles in leaves and inner lists, counted with repeats
   double build_seconds = 0;
 
   // A leaf without triangles: the SAH makes them to cut off empty space.
@@ -74,7 +80,8 @@ struct KdTree {
 
   std::size_t bytes() const {
     return nodes.size() * sizeof(KdNode) + inner_lists.size() * sizeof(TriangleRun) +
-           boxes.size() * sizeof(Bounds3) + triangle_indices.size() * sizeof(std::uint32_t);
+           boxes.size() * sizeof(Bounds3) + triangle_indices.size() * sizeof(std::uint32_t) +
+           leaf_blocks.size() * sizeof(TriangleBlock4);
   }
 };
 

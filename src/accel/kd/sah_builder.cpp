@@ -81,10 +81,11 @@ public:
     float tests;
     if (options_.straddle == StraddlePolicy::node) {
       // Straddlers stay here and are tested whenever the node is visited.
-      float straddling = static_cast<float>(below + above - count_);
-      tests = straddling + p_below * (below - straddling) + p_above * (above - straddling);
+      const std::size_t straddling = below + above - count_;
+      tests = static_cast<float>(straddling) + p_below * options_.leafTests(below - straddling) +
+              p_above * options_.leafTests(above - straddling);
     } else {
-      tests = p_below * below + p_above * above;
+      tests = p_below * options_.leafTests(below) + p_above * options_.leafTests(above);
     }
     float bonus = (below == 0 || above == 0) ? 1 - options_.empty_bonus : 1;
     return bonus * (options_.traversal_cost + options_.intersection_cost * tests);
@@ -193,7 +194,7 @@ private:
   // after level.
   bool worthSplitting(const Split& split, std::size_t count, Lineage& lineage) const {
     if (split.axis < 0 || !lineage.share.fits(childReferences(split.below, split.above, count))) return false;
-    const float leaf_cost = options_.intersection_cost * static_cast<float>(count);
+    const float leaf_cost = options_.intersection_cost * options_.leafTests(count);
     if (split.cost < leaf_cost) {
       if (split.parts(count)) lineage.costly_splits = 0;
       return true;

@@ -1,0 +1,119 @@
+#pragma once
+// The ray/triangle test of Möller and Trumbore, "Fast, minimum storage
+// ray/triangle intersection" (1997): the hit point's barycentric
+// coordinates and t by Cramer's rule from the triangle's two edges at its
+// first corner, with one division and no square root. With the edges
+// computed once and stored (triangle_block.h) a test costs a few dozen
+// multiplications; the engine's leaves test four triangles at once that
+// way. The arithmetic is written out once, for one lane or several, so
+// that both give bit for bit the same answers.
+
+#include "geometry/ray.h"
+#include "geometry/simd_lanes.h"
+
+namespace kdtrace {
+namespace moller_trumbore {
+
+template <typename Lanes>
+struct Vector {
+  Lanes x, y, z;
+};
+
+template <typename Lanes>
+Lanes dot(const Vector<Lanes>& a, const Vector<Lanes>& b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+
+template <typename Lanes>
+Vector<Lanes> cross(const Vector<Lanes>& a, const Vector<Lanes>& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+
+template <typename Lanes>
+Vector<Lanes> minus(const Vector<Lanes>& a, const Vector<Lanes>& b) {
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+
+// A ray's origin and direction in every lane.
+template <typename Lanes>
+struct RayLanes {
+  Vector<Lanes> origin, direction;
+};
+
+// The test for the triangles in the lanes (corner a, edges e1 = b - a and
+// e2 = c - a): t and the weights of b (u) and c (v). A lane hits where
+// u, v >= 0, u + v <= 1 and 0 <= t <= t_max. No test of the determinant
+// is needed: a zero one makes u or v infinite or NaN, which fail them.
+template <typename Lanes>
+auto intersect(const RayLanes<Lanes>& ray, const Vector<Lanes>& a, const Vector<Lanes>& e1,
+                const Vector<Lanes>& e2, Lanes t_max, Lanes& t, Lanes& u, Lanes& v) {
+  const Vector<Lanes> p = cross(ray.direction, e2);
+  const Lanes inverse_determinant = Lanes::broadcast(1) / dot(e1, p);
+  const Vector<Lanes> s = minus(ray.origin, a);
+  const Vector<Lanes> q = cross(s, e1);
+  u = dot(s, p) * inverse_determinant;
+  v = dot(ray.direction, q) * inverse_determinant;
+  t = dot(e2, q) * inverse_determinant;
+  const Lanes zero = Lanes::zero();
+  return greaterEqual(u, zero) & greaterEqual(v, zero) & lessEqual(u + v, Lanes::broadcast(1)) &
+         greaterEqual(t, zero) & lessEqual(t, t_max);
+}
+
+}  // namespace moller_trumbore
+
+// One float as a lane type, so that the single-triangle test runs the same
+// template as the four-triangle one.
+struct Lanes1 {
+  float v;
+
+  static Lanes1 broadcast(float x) { return {x}; }
+  static Lanes1 zero() { return {0}; }
+
+  friend Lanes1 operator+(Lanes1 a, Lanes1 b) { return {a.v + b.v}; }
+  friend Lanes1 operator-(Lanes1 a, Lanes1 b) { return {a.v - b.v}; }
+  friend Lanes1 operator*(Lanes1 a, Lanes1 b) { return {a.v * b.v}; }
+  friend Lanes1 operator/(Lanes1 a, Lanes1 b) { return {a.v / b.v}; }
+};
+
+// Lanes1's comparisons: a bool as a mask.
+struct Mask1 {
+  bool value;
+  explicit operator bool() const { return value; }
+  friend Mask1 operator&(Mask1 a, Mask1 b) { return {a.value && b.value}; }
+};
+inline Mask1 greaterEqual(Lanes1 a, Lanes1 b) { return {a.v >= b.v}; }
+inline Mask1 lessEqual(Lanes1 a, Lanes1 b) { return {a.v <= b.v}; }
+
+// The test in the engine's Test interface (triangle_tests.h): the edges
+// from the corners, u and v turned into the weights of a and b.
+struct MollerTrumboreTest {
+  struct Prepared {
+    Ray ray;
+    moller_trumbore::RayLanes<Lanes1> one;
+    moller_trumbore::RayLanes<Lanes4> four;
+  };
+
+  static Prepared prepare(const Ray& ray) {
+    const Vec3 &o = ray.origin, &d = ray.direction;
+    return {ray,
+            {{{o.x}, {o.y}, {o.z}}, {{d.x}, {d.y}, {d.z}}},
+            {{Lanes4::broadcast(o.x), Lanes4::broadcast(o.y), Lanes4::broadcast(o.z)},
+             {Lanes4::broadcast(d.x), Lanes4::broadcast(d.y), Lanes4::broadcast(d.z)}}};
+  }
+
+  static bool intersect(const Prepared& ray, const Vec3& a, const Vec3& b, const Vec3& c, float t_max, Hit& hit) {
+    using V = moller_trumbore::Vector<Lanes1>;
+    const Vec3 e1 = b - a, e2 = c - a;
+    Lanes1 t, u, v;
+    if (!moller_trumbore::intersect(ray.one, V{{a.x}, {a.y}, {a.z}}, V{{e1.x}, {e1.y}, {e1.z}},
+                                    V{{e2.x}, {e2.y}, {e2.z}}, Lanes1{t_max}, t, u, v))
+      return false;
+    hit = hitFrom(t.v, u.v, v.v);
+    return true;
+  }
+
+  // The hit with the weights of a and b, from the test's of b and c.
+  static Hit hitFrom(float t, float u, float v) { return {t, 1 - u - v, u}; }
+};
+
+}  // namespace kdtrace

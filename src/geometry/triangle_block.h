@@ -1,0 +1,53 @@
+#pragma once
+// Four triangles laid out for one SSE test of a ray against all four
+// (Möller-Trumbore): each triangle's first corner and two edges, component
+// by component, computed once when the tree is built. A lane left empty
+// holds NaN corners, which no ray hits.
+
+#include "geometry/moller_trumbore_test.h"
+
+#include <array>
+#include <cstdint>
+#include <limits>
+
+namespace kdtrace {
+
+struct alignas(16) TriangleBlock4 {
+  static constexpr int kWidth = 4;
+  using Lanes = Lanes4;
+
+  // [component][lane], components x, y, z of a, then of e1, then of e2.
+  float a[3][kWidth], e1[3][kWidth], e2[3][kWidth];
+  std::uint32_t triangle[kWidth];
+
+  TriangleBlock4() {
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    for (int axis = 0; axis < 3; ++axis)
+      for (int lane = 0; lane < kWidth; ++lane) a[axis][lane] = e1[axis][lane] = e2[axis][lane] = nan;
+    for (std::uint32_t& t : triangle) t = 0;
+  }
+
+  void set(int lane, std::uint32_t index, const std::array<Vec3, 3>& corners) {
+    const Vec3 edge1 = corners[1] - corners[0], edge2 = corners[2] - corners[0];
+    for (int axis = 0; axis < 3; ++axis) {
+      a[axis][lane] = corners[0][axis];
+      e1[axis][lane] = edge1[axis];
+      e2[axis][lane] = edge2[axis];
+    }
+    triangle[lane] = index;
+  }
+
+  // The lanes (one bit each) whose triangle the ray meets at 0 <= t <=
+  // t_max, with each lane's t and weights of b (u) and c (v).
+  int intersect(const moller_trumbore::RayLanes<Lanes4>& ray, float t_max, Lanes4& t, Lanes4& u, Lanes4& v) const {
+    return moller_trumbore::intersect(ray, load(a), load(e1), load(e2), Lanes4::broadcast(t_max), t, u, v).mask();
+  }
+
+private:
+  static moller_trumbore::Vector<Lanes4> load(const float (&v)[3][kWidth]) {
+    return {Lanes4::load(v[0]), Lanes4::load(v[1]), Lanes4::load(v[2])};
+  }
+};
+static_assert(sizeof(TriangleBlock4) == 160, "four triangles in 160 bytes");
+
+}  // namespace kdtrace
