@@ -8,7 +8,7 @@
 
 namespace kdtrace {
 
-template <typename Lanes>
+template <typename Lanes, typename Test>
 class EnginePacketWorker {
 public:
   explicit EnginePacketWorker(const KdAccelerator& accelerator) : tracer_(accelerator) {}
@@ -41,7 +41,7 @@ public:
   }
 
 private:
-  KdPacketTracer<Lanes> tracer_;
+  KdPacketTracer<Lanes, Test> tracer_;
 };
 
 }  // namespace kdtrace

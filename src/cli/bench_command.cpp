@@ -33,16 +33,18 @@ namespace kdtrace {
 namespace {
 
 // fast without its refinement beyond the greedy SAH, and with a larger
-// bonus for cutting off empty space: twice fast's tests on the course
-// scene, but the quickest trace measured (fast's deeper tree costs some 15
-// to 30 % more trace time), and a smaller tree, built sooner. (An empty
-// bonus of 0.4 or more leaves the dragon's tree too shallow.)
+// bonus for cutting off empty space, with leaves as blocks of four: twice
+// fast's tests on the course scene, but the quickest trace measured
+// (fast's deeper tree costs some 15 to 30 % more trace time; the blocks
+// save another 20 %), and a smaller tree, built sooner. (An empty bonus of
+// 0.4 or more leaves the dragon's tree too shallow.)
 AcceleratorArguments quickestTrace() {
   AcceleratorArguments a;
   a.accel = "fast";
   a.termination_factor = 1;
   a.extra_depth = 0;
   a.empty_bonus = 0.3f;
+  a.leaf_blocks = true;
   return a;
 }
 
@@ -53,6 +55,7 @@ struct BenchArguments {
   int runs = 5;
   std::string json;
   std::string scaling;  // CSV of the scaling study instead of the scenes
+  std::string test = "moller-trumbore";  // the engine's: moller-trumbore or optimized
   AcceleratorArguments accelerator = quickestTrace();
   AcceleratorChoice choice;  // from accelerator, once parsed
 };
@@ -95,6 +98,27 @@ const Measurement* comparator(const std::vector<Measurement>& all, const Measure
   return nullptr;
 }
 
+// The engine's three ways of tracing the image with the test: single rays,
+// packets of four and of eight.
+template <typename Test>
+void addEngineMeasurements(const KdAccelerator& engine, const Camera& camera, const CourseLighting& lighting, int size,
+                           int threads, std::vector<Measurement>& measurements) {
+  const double build = engine.tree().build_seconds;
+  measurements.push_back({"kdtrace", "single", threads, build, [&, size, threads] {
+                            return traceImage(camera, lighting, size, size, threads, [&] {
+                              return SingleRayWorker<EngineQueries<KdAccelerator, Test>>{EngineQueries<KdAccelerator, Test>(engine)};
+                            });
+                          }});
+  measurements.push_back({"kdtrace", "packet4", threads, build, [&, size, threads] {
+                            return traceImage(camera, lighting, size, size, threads,
+                                              [&] { return EnginePacketWorker<Lanes4, Test>(engine); });
+                          }});
+  measurements.push_back({"kdtrace", "packet8", threads, build, [&, size, threads] {
+                            return traceImage(camera, lighting, size, size, threads,
+                                              [&] { return EnginePacketWorker<Lanes8, Test>(engine); });
+                          }});
+}
+
 nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments& a) {
   const int size = scene.size;
   Bounds3 box;
@@ -107,25 +131,13 @@ nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments&
   // the same; the build times are not).
   std::vector<std::unique_ptr<KdAccelerator>> engines;
   std::vector<Measurement> measurements;
-  const std::string engine_name = "kdtrace";
   for (int t : a.threads) {
     KdTreeOptions options = a.choice.kd;
     options.build_threads = static_cast<unsigned>(t);
     engines.push_back(std::make_unique<KdAccelerator>(soup, buildKdTree(soup, options)));
     const KdAccelerator& engine = *engines.back();
-    measurements.push_back({engine_name, "single", t, engine.tree().build_seconds, [&, t] {
-                              return traceImage(camera, lighting, size, size, t, [&] {
-                                return SingleRayWorker<EngineQueries<KdAccelerator>>{EngineQueries<KdAccelerator>(engine)};
-                              });
-                            }});
-    measurements.push_back({engine_name, "packet4", t, engine.tree().build_seconds, [&, t] {
-                              return traceImage(camera, lighting, size, size, t,
-                                                [&] { return EnginePacketWorker<Lanes4>(engine); });
-                            }});
-    measurements.push_back({engine_name, "packet8", t, engine.tree().build_seconds, [&, t] {
-                              return traceImage(camera, lighting, size, size, t,
-                                                [&] { return EnginePacketWorker<Lanes8>(engine); });
-                            }});
+    if (a.test == "optimized") addEngineMeasurements<OptimizedTest>(engine, camera, lighting, size, t, measurements);
+    else addEngineMeasurements<MollerTrumboreTest>(engine, camera, lighting, size, t, measurements);
   }
   const KdTree& tree = engines.front()->tree();
 #ifdef KDTRACE_HAVE_EMBREE
@@ -237,7 +249,7 @@ void scalingStudy(const BenchArguments& a) {
     KdTreeOptions engine_options = a.choice.kd;
     engine_options.build_threads = 1;
     const KdAccelerator tree(soup, buildKdTree(soup, engine_options));
-    engine("kdtrace", tree, tree.tree().build_seconds, a.runs);
+    engine("kdtrace", tree, tree.tree().build_seconds, a.runs);  // with the course's test, as classic
 #ifdef KDTRACE_HAVE_EMBREE
     const EmbreeScene embree(mesh, 1);
     ImageCounts counts;
@@ -261,14 +273,16 @@ void run(const BenchArguments& a) {
   all["cores"] = std::thread::hardware_concurrency();
   all["runs"] = a.runs;
   all["accelerator"] = configuration(a.choice);
+  all["test"] = a.test;
 #ifdef KDTRACE_HAVE_EMBREE
   all["embree"] = RTC_VERSION_STRING;
 #else
   all["embree"] = nullptr;
   std::cerr << "bench: built without Embree (install libembree-dev and rebuild): the engine alone\n";
 #endif
-  std::printf("kdtrace bench on %s, %u cores; medians of %d runs; kdtrace %s: %s\n", all["cpu"].get<std::string>().c_str(),
-              all["cores"].get<unsigned>(), a.runs, a.choice.name.c_str(), all["accelerator"].dump().c_str());
+  std::printf("kdtrace bench on %s, %u cores; medians of %d runs; kdtrace %s, test %s: %s\n",
+              all["cpu"].get<std::string>().c_str(), all["cores"].get<unsigned>(), a.runs, a.choice.name.c_str(),
+              a.test.c_str(), all["accelerator"].dump().c_str());
   for (const std::string& name : a.scenes) {
     nlohmann::ordered_json scene = benchScene(loadBenchScene(name, a), a);
     printScene(scene);
@@ -285,7 +299,7 @@ void addBenchCommand(CLI::App& app) {
   CLI::App* command = app.add_subcommand(
       "bench",
       "Trace the same images through a kdtrace tree (default: fast with --termination-factor 1 --extra-depth 0 "
-      "--empty-bonus 0.3, the quickest trace measured) and through Embree, and compare");
+      "--empty-bonus 0.3 --leaf-blocks, the quickest trace measured) and through Embree, and compare");
   command->add_option("--scenes", a->scenes, "teapot, teapot-100k, teapot-1.6m, dragon, or OBJ/PLY files")
       ->capture_default_str();
   command->add_option("--dragon", a->dragon, "the Stanford dragon (scripts/bench fetches it)")->capture_default_str();
@@ -296,6 +310,11 @@ void addBenchCommand(CLI::App& app) {
   command->add_option("--json", a->json, "also write the results as JSON");
   command->add_option("--scaling", a->scaling,
                       "instead: the scaling study (teapots of 1,000 to 1.6 million triangles) as CSV");
+  command->add_option("--test", a->test,
+                      "the engine's ray/triangle test: moller-trumbore (the one the leaf blocks use) or optimized "
+                      "(the course's)")
+      ->check(CLI::IsMember({"moller-trumbore", "optimized"}))
+      ->capture_default_str();
   addAcceleratorOptions(*command, a->accelerator);
   setAction(command, [a] {
     a->choice = finishChoice(a->accelerator);

@@ -9,6 +9,7 @@
 // that both give bit for bit the same answers.
 
 #include "geometry/ray.h"
+#include "geometry/ray_packet.h"
 #include "geometry/simd_lanes.h"
 
 namespace kdtrace {
@@ -115,5 +116,24 @@ struct MollerTrumboreTest {
   // The hit with the weights of a and b, from the test's of b and c.
   static Hit hitFrom(float t, float u, float v) { return {t, 1 - u - v, u}; }
 };
+
+// The test for a packet of rays against one triangle (corner a, edges e1 =
+// b - a, e2 = c - a), lane for lane the single ray's: the lanes that hit as
+// a mask, with t and the weights of a (u) and b (v).
+template <typename Lanes>
+Lanes intersectMollerTrumborePacket(const RayPacket<Lanes>& ray, const Vec3& a, const Vec3& e1, const Vec3& e2,
+                                    Lanes t_max, Lanes& t, Lanes& u, Lanes& v) {
+  using V = moller_trumbore::Vector<Lanes>;
+  const auto broadcast = [](const Vec3& p) {
+    return V{Lanes::broadcast(p.x), Lanes::broadcast(p.y), Lanes::broadcast(p.z)};
+  };
+  const moller_trumbore::RayLanes<Lanes> lanes{{ray.ox, ray.oy, ray.oz}, {ray.dx, ray.dy, ray.dz}};
+  Lanes weight_b, weight_c;
+  const Lanes mask =
+      moller_trumbore::intersect(lanes, broadcast(a), broadcast(e1), broadcast(e2), t_max, t, weight_b, weight_c);
+  u = Lanes::broadcast(1) - weight_b - weight_c;
+  v = weight_b;
+  return mask;
+}
 
 }  // namespace kdtrace

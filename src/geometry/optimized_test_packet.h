@@ -5,15 +5,9 @@
 // the single ray's answer.
 
 #include "geometry/ray.h"
-#include "geometry/simd_lanes.h"
+#include "geometry/ray_packet.h"
 
 namespace kdtrace {
-
-// A packet of rays, structure of arrays.
-template <typename Lanes>
-struct RayPacket {
-  Lanes ox, oy, oz, dx, dy, dz;
-};
 
 namespace optimized_test_packet {
 

@@ -37,6 +37,11 @@ struct alignas(16) TriangleBlock4 {
     triangle[lane] = index;
   }
 
+  // The lane's triangle as corner and edges.
+  Vec3 corner(int lane) const { return {a[0][lane], a[1][lane], a[2][lane]}; }
+  Vec3 edge1(int lane) const { return {e1[0][lane], e1[1][lane], e1[2][lane]}; }
+  Vec3 edge2(int lane) const { return {e2[0][lane], e2[1][lane], e2[2][lane]}; }
+
   // The lanes (one bit each) whose triangle the ray meets at 0 <= t <=
   // t_max, with each lane's t and weights of b (u) and c (v).
   int intersect(const moller_trumbore::RayLanes<Lanes4>& ray, float t_max, Lanes4& t, Lanes4& u, Lanes4& v) const {

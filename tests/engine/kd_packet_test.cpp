@@ -1,4 +1,5 @@
-// Packets of four and of eight rays answer exactly as single rays do: the same
+// Packets of four and of eight rays answer exactly as single rays do, with
+// the course's optimised test and with Möller-Trumbore's: the same
 // triangle at the same t, the same any-hit answers, for packets that agree
 // in their directions' signs (the packet path) and for those that do not
 // (which drop to single rays).
@@ -41,7 +42,7 @@ std::vector<std::array<Ray, kWidth>> packets(const TriangleSoup& soup, int count
   return result;
 }
 
-template <typename Lanes>
+template <typename Lanes, typename Test>
 void expectPacketsAnswerAsSingleRays() {
   constexpr int kWidth = Lanes::kWidth;
   int coherent_packets = 0;
@@ -49,7 +50,7 @@ void expectPacketsAnswerAsSingleRays() {
     for (const KdTreeOptions& options : allKdVariants()) {
       if (options.bounds != ChildBounds::cell || options.traversal != Traversal::ordered) continue;
       const KdAccelerator tree(scene.soup, buildKdTree(scene.soup, options));
-      KdPacketTracer<Lanes> tracer(tree);
+      KdPacketTracer<Lanes, Test> tracer(tree);
       auto context = tree.makeContext<false>();
       int mismatches = 0;
       for (const auto& packet : packets<kWidth>(scene.soup, 400, 3)) {
@@ -70,8 +71,8 @@ void expectPacketsAnswerAsSingleRays() {
         for (int i = 0; i < kWidth && mismatches < 5; ++i) {
           if (!active[i]) continue;
           Hit hit;
-          bool expected = tree.nearestHit<OptimizedTest>(packet[i], std::numeric_limits<float>::infinity(), hit, context);
-          bool expected_occluded = tree.occluded<OptimizedTest>(packet[i], t_max[i], context);
+          bool expected = tree.nearestHit<Test>(packet[i], std::numeric_limits<float>::infinity(), hit, context);
+          bool expected_occluded = tree.occluded<Test>(packet[i], t_max[i], context);
           bool same = found[i] == expected && occluded[i] == expected_occluded &&
                       (!expected || (hits[i].triangle == hit.triangle && hits[i].t == hit.t &&
                                      hits[i].u == hit.u && hits[i].v == hit.v));
@@ -89,8 +90,15 @@ void expectPacketsAnswerAsSingleRays() {
   EXPECT_GT(coherent_packets, 1000);
 }
 
-TEST(KdPackets, FourLanesAnswerExactlyAsSingleRays) { expectPacketsAnswerAsSingleRays<Lanes4>(); }
-TEST(KdPackets, EightLanesAnswerExactlyAsSingleRays) { expectPacketsAnswerAsSingleRays<Lanes8>(); }
+TEST(KdPackets, FourLanesAnswerExactlyAsSingleRays) { expectPacketsAnswerAsSingleRays<Lanes4, OptimizedTest>(); }
+TEST(KdPackets, EightLanesAnswerExactlyAsSingleRays) { expectPacketsAnswerAsSingleRays<Lanes8, OptimizedTest>(); }
+// Single rays test the leaf blocks, packets one triangle at a time.
+TEST(KdPackets, FourLanesAnswerExactlyAsSingleRaysWithMollerTrumbore) {
+  expectPacketsAnswerAsSingleRays<Lanes4, MollerTrumboreTest>();
+}
+TEST(KdPackets, EightLanesAnswerExactlyAsSingleRaysWithMollerTrumbore) {
+  expectPacketsAnswerAsSingleRays<Lanes8, MollerTrumboreTest>();
+}
 
 }  // namespace
 }  // namespace kdtrace::testing

@@ -1,7 +1,7 @@
 #pragma once
 // Four (SSE) or eight (AVX) rays at a time through a k-d tree of cells
-// with ordered traversal (the fast preset), the course's optimised test on
-// all lanes at once (Wald's packet traversal). The rays must agree in the sign of every
+// with ordered traversal (the fast preset), the course's optimised test or
+// Möller-Trumbore's on all lanes at once (Wald's packet traversal). The rays must agree in the sign of every
 // direction component, so that one order of children suits them all; a
 // packet that disagrees, or has a zero component, drops to single rays.
 //
@@ -11,11 +11,13 @@
 
 #include "accel/kd/kd_accelerator.h"
 #include "geometry/course_tests.h"
+#include "geometry/moller_trumbore_test.h"
 #include "geometry/optimized_test_packet.h"
 
 #include <array>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 #include <vector>
 
 namespace kdtrace {
@@ -26,7 +28,8 @@ struct alignas(32) PacketEntry {
   std::uint32_t node;
 };
 
-template <typename Lanes>
+// Test: OptimizedTest or MollerTrumboreTest.
+template <typename Lanes, typename Test = OptimizedTest>
 class KdPacketTracer {
 public:
   static constexpr int kWidth = Lanes::kWidth;
@@ -86,8 +89,8 @@ private:
                   std::array<Hit, kWidth>& hits) {
     for (int i = 0; i < kWidth; ++i) {
       if (!active[i]) continue;
-      found[i] = AnyHit ? accelerator_.occluded<OptimizedTest>(rays[i], t_max[i], context_)
-                        : accelerator_.nearestHit<OptimizedTest>(rays[i], t_max[i], hits[i], context_);
+      found[i] = AnyHit ? accelerator_.occluded<Test>(rays[i], t_max[i], context_)
+                        : accelerator_.nearestHit<Test>(rays[i], t_max[i], hits[i], context_);
     }
   }
 
@@ -131,7 +134,7 @@ private:
         const KdNode& n = tree_.nodes[node];
         const int axis = n.axis();
         if (!tree_.inner_lists.empty() && tree_.inner_lists[node].count > 0)
-          testTriangles<AnyHit>(tree_.inner_lists[node], ray, live, t_best, found, hits);
+          testTriangles<AnyHit>(tree_.inner_lists[node], false, ray, live, t_best, found, hits);
         const Lanes t_split = (Lanes::broadcast(n.split) - origin[axis]) * inverse[axis];
         const Lanes margin = andNot(sign_bit, t_split) * relative;
         const Lanes first_exit = min(t_exit, t_split + margin);
@@ -157,7 +160,7 @@ private:
         live = live & lessEqual(t_enter, t_exit) & lessEqual(t_enter, t_best * slack);
         descend = descend && live.mask() != 0;
       }
-      if (descend) testTriangles<AnyHit>(tree_.nodes[node].leafTriangles(), ray, live, t_best, found, hits);
+      if (descend) testTriangles<AnyHit>(tree_.nodes[node].leafTriangles(), true, ray, live, t_best, found, hits);
       // The next waiting node with a lane that can still find a nearer hit
       // (an occluded lane's best is -infinity: it waits for nothing).
       while (true) {
@@ -180,15 +183,15 @@ private:
   }
 
   // Tests the run's triangles on the live lanes, keeping each lane's
-  // nearest hit (any-hit: marking occluded lanes done).
+  // nearest hit (any-hit: marking occluded lanes done). A leaf's run lies
+  // in the leaf blocks, if the tree has them; an inner list's does not.
   template <bool AnyHit>
-  void testTriangles(TriangleRun run, const RayPacket<Lanes>& ray, Lanes& live, Lanes& t_best,
+  void testTriangles(TriangleRun run, bool leaf, const RayPacket<Lanes>& ray, Lanes& live, Lanes& t_best,
                      std::array<bool, kWidth>& found, std::array<Hit, kWidth>& hits) {
     for (std::uint32_t k = run.first; k < run.first + run.count; ++k) {
       const std::uint32_t triangle = tree_.triangle_indices[k];
-      const auto& c = soup_.corners[triangle];
       Lanes t, u, v;
-      const Lanes hit = live & intersectOptimizedPacket(ray, c[0], c[1], c[2], t_best, t, u, v);
+      const Lanes hit = live & intersect(ray, leaf, k, triangle, t_best, t, u, v);
       const int mask = hit.mask();
       if (mask == 0) continue;
       alignas(32) float ts[kWidth], us[kWidth], vs[kWidth], bests[kWidth];
@@ -210,6 +213,22 @@ private:
       }
       t_best = Lanes::load(bests);
       if (AnyHit) live = andNot(hit, live);
+    }
+  }
+
+  // The test of the triangle at position k of the triangle indices: for a
+  // leaf's, from the leaf blocks' corner and edges where there are some, so
+  // that a leaf reads one contiguous block.
+  Lanes intersect(const RayPacket<Lanes>& ray, bool leaf, std::uint32_t k, std::uint32_t triangle, Lanes t_max,
+                  Lanes& t, Lanes& u, Lanes& v) const {
+    const auto& c = soup_.corners[triangle];
+    if constexpr (std::is_same_v<Test, MollerTrumboreTest>) {
+      if (!leaf || tree_.leaf_blocks.empty()) return intersectMollerTrumborePacket(ray, c[0], c[1] - c[0], c[2] - c[0], t_max, t, u, v);
+      const TriangleBlock4& block = tree_.leaf_blocks[k / TriangleBlock4::kWidth];
+      const int lane = static_cast<int>(k % TriangleBlock4::kWidth);
+      return intersectMollerTrumborePacket(ray, block.corner(lane), block.edge1(lane), block.edge2(lane), t_max, t, u, v);
+    } else {
+      return intersectOptimizedPacket(ray, c[0], c[1], c[2], t_max, t, u, v);
     }
   }
 
