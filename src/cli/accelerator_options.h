@@ -15,7 +15,7 @@ struct AcceleratorArguments {
   unsigned leaf_size = 0, max_depth = 0, build_threads = 0;
   int extra_depth = -1;
   float traversal_cost = -1, intersection_cost = -1, empty_bonus = -1, termination_factor = -1;
-  bool leaf_blocks = false;
+  unsigned leaf_block_width = 0;
 };
 
 void addAcceleratorOptions(CLI::App& command, AcceleratorArguments& arguments);

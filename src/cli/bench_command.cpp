@@ -33,18 +33,19 @@ namespace kdtrace {
 namespace {
 
 // fast without its refinement beyond the greedy SAH, and with a larger
-// bonus for cutting off empty space, with leaves as blocks of four: twice
+// bonus for cutting off empty space, with leaves as blocks of eight: twice
 // fast's tests on the course scene, but the quickest trace measured
-// (fast's deeper tree costs some 15 to 30 % more trace time; the blocks
-// save another 20 %), and a smaller tree, built sooner. (An empty bonus of
-// 0.4 or more leaves the dragon's tree too shallow.)
+// (fast's deeper tree costs some 15 to 30 % more trace time; blocks of
+// four save another 20 %, of eight 10 % more), and a smaller tree, built
+// sooner. (An empty bonus of 0.4 or more leaves the dragon's tree too
+// shallow.)
 AcceleratorArguments quickestTrace() {
   AcceleratorArguments a;
   a.accel = "fast";
   a.termination_factor = 1;
   a.extra_depth = 0;
   a.empty_bonus = 0.3f;
-  a.leaf_blocks = true;
+  a.leaf_block_width = 8;
   return a;
 }
 
@@ -299,7 +300,7 @@ void addBenchCommand(CLI::App& app) {
   CLI::App* command = app.add_subcommand(
       "bench",
       "Trace the same images through a kdtrace tree (default: fast with --termination-factor 1 --extra-depth 0 "
-      "--empty-bonus 0.3 --leaf-blocks, the quickest trace measured) and through Embree, and compare");
+      "--empty-bonus 0.3 --leaf-blocks 8, the quickest trace measured) and through Embree, and compare");
   command->add_option("--scenes", a->scenes, "teapot, teapot-100k, teapot-1.6m, dragon, or OBJ/PLY files")
       ->capture_default_str();
   command->add_option("--dragon", a->dragon, "the Stanford dragon (scripts/bench fetches it)")->capture_default_str();

@@ -40,7 +40,7 @@ nlohmann::ordered_json configuration(const AcceleratorChoice& choice) {
   c["intersection_cost"] = decimal(kd.intersection_cost);
   c["empty_bonus"] = decimal(kd.empty_bonus);
   c["termination_factor"] = decimal(kd.termination_factor);
-  c["leaf_blocks"] = kd.leaf_blocks;
+  c["leaf_block_width"] = kd.leaf_block_width;
   c["build_threads"] = kd.build_threads;
   return c;
 }

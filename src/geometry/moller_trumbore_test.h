@@ -92,14 +92,22 @@ struct MollerTrumboreTest {
     Ray ray;
     moller_trumbore::RayLanes<Lanes1> one;
     moller_trumbore::RayLanes<Lanes4> four;
+    moller_trumbore::RayLanes<Lanes8> eight;
+
+    // The ray in as many lanes as a block of triangles has.
+    const moller_trumbore::RayLanes<Lanes4>& lanes(Lanes4) const { return four; }
+    const moller_trumbore::RayLanes<Lanes8>& lanes(Lanes8) const { return eight; }
   };
 
   static Prepared prepare(const Ray& ray) {
+    return {ray, broadcast<Lanes1>(ray), broadcast<Lanes4>(ray), broadcast<Lanes8>(ray)};
+  }
+
+  template <typename Lanes>
+  static moller_trumbore::RayLanes<Lanes> broadcast(const Ray& ray) {
     const Vec3 &o = ray.origin, &d = ray.direction;
-    return {ray,
-            {{{o.x}, {o.y}, {o.z}}, {{d.x}, {d.y}, {d.z}}},
-            {{Lanes4::broadcast(o.x), Lanes4::broadcast(o.y), Lanes4::broadcast(o.z)},
-             {Lanes4::broadcast(d.x), Lanes4::broadcast(d.y), Lanes4::broadcast(d.z)}}};
+    return {{Lanes::broadcast(o.x), Lanes::broadcast(o.y), Lanes::broadcast(o.z)},
+            {Lanes::broadcast(d.x), Lanes::broadcast(d.y), Lanes::broadcast(d.z)}};
   }
 
   static bool intersect(const Prepared& ray, const Vec3& a, const Vec3& b, const Vec3& c, float t_max, Hit& hit) {

@@ -1,8 +1,8 @@
 #pragma once
-// Four triangles laid out for one SSE test of a ray against all four
-// (Möller-Trumbore): each triangle's first corner and two edges, component
-// by component, computed once when the tree is built. A lane left empty
-// holds NaN corners, which no ray hits.
+// Four or eight triangles laid out for one SIMD test of a ray against all
+// of them (Möller-Trumbore, SSE or AVX): each triangle's first corner and
+// two edges, component by component, computed once when the tree is built.
+// A lane left empty holds NaN corners, which no ray hits.
 
 #include "geometry/moller_trumbore_test.h"
 
@@ -12,15 +12,16 @@
 
 namespace kdtrace {
 
-struct alignas(16) TriangleBlock4 {
-  static constexpr int kWidth = 4;
-  using Lanes = Lanes4;
+template <typename LanesType>
+struct alignas(32) TriangleBlock {
+  using Lanes = LanesType;
+  static constexpr int kWidth = Lanes::kWidth;
 
   // [component][lane], components x, y, z of a, then of e1, then of e2.
   float a[3][kWidth], e1[3][kWidth], e2[3][kWidth];
   std::uint32_t triangle[kWidth];
 
-  TriangleBlock4() {
+  TriangleBlock() {
     const float nan = std::numeric_limits<float>::quiet_NaN();
     for (int axis = 0; axis < 3; ++axis)
       for (int lane = 0; lane < kWidth; ++lane) a[axis][lane] = e1[axis][lane] = e2[axis][lane] = nan;
@@ -44,15 +45,18 @@ struct alignas(16) TriangleBlock4 {
 
   // The lanes (one bit each) whose triangle the ray meets at 0 <= t <=
   // t_max, with each lane's t and weights of b (u) and c (v).
-  int intersect(const moller_trumbore::RayLanes<Lanes4>& ray, float t_max, Lanes4& t, Lanes4& u, Lanes4& v) const {
-    return moller_trumbore::intersect(ray, load(a), load(e1), load(e2), Lanes4::broadcast(t_max), t, u, v).mask();
+  int intersect(const moller_trumbore::RayLanes<Lanes>& ray, float t_max, Lanes& t, Lanes& u, Lanes& v) const {
+    return moller_trumbore::intersect(ray, load(a), load(e1), load(e2), Lanes::broadcast(t_max), t, u, v).mask();
   }
 
 private:
-  static moller_trumbore::Vector<Lanes4> load(const float (&v)[3][kWidth]) {
-    return {Lanes4::load(v[0]), Lanes4::load(v[1]), Lanes4::load(v[2])};
+  static moller_trumbore::Vector<Lanes> load(const float (&v)[3][kWidth]) {
+    return {Lanes::load(v[0]), Lanes::load(v[1]), Lanes::load(v[2])};
   }
 };
-static_assert(sizeof(TriangleBlock4) == 160, "four triangles in 160 bytes");
+
+using TriangleBlock4 = TriangleBlock<Lanes4>;
+using TriangleBlock8 = TriangleBlock<Lanes8>;
+static_assert(sizeof(TriangleBlock4) == 160 && sizeof(TriangleBlock8) == 320, "40 bytes a triangle");
 
 }  // namespace kdtrace

@@ -19,7 +19,7 @@ namespace {
 std::vector<KdTreeOptions> builderVariants() {
   std::vector<KdTreeOptions> variants;
   for (const KdTreeOptions& options : allKdVariants())
-    if (options.traversal == Traversal::recursive || options.termination_factor != 1 || options.leaf_blocks)
+    if (options.traversal == Traversal::recursive || options.termination_factor != 1 || options.leaf_block_width > 0)
       variants.push_back(options);
   return variants;
 }
@@ -76,54 +76,74 @@ TEST(KdStructure, EveryHittableTriangleIsStoredAndDegenerateInputStaysBounded) {
 // With leaf blocks every leaf's run begins a block, the blocks hold the
 // run's triangles, corner and edges exact, and the lanes no run covers hold
 // NaN, which no ray hits.
-TEST(KdStructure, LeafBlocksHoldEachLeafsTrianglesFromABlocksStart) {
-  for (const NamedScene& scene : differentialScenes()) {
-    for (const KdTreeOptions& options : builderVariants()) {
-      if (!options.leaf_blocks) continue;
-      SCOPED_TRACE(scene.name + ", " + describe(options));
-      const KdTree tree = buildKdTree(scene.soup, options);
-      ASSERT_EQ(tree.leaf_blocks.size(), (tree.triangle_indices.size() + 3) / 4);
-      std::vector<bool> covered(4 * tree.leaf_blocks.size(), false);
-      for (const KdNode& node : tree.nodes) {
-        if (!node.isLeaf() || node.leafTriangles().count == 0) continue;
-        const TriangleRun run = node.leafTriangles();
-        EXPECT_EQ(run.first % 4, 0u);
-        for (std::uint32_t i = run.first; i < run.first + run.count; ++i) {
-          covered[i] = true;
-          const TriangleBlock4& block = tree.leaf_blocks[i / 4];
-          const int lane = static_cast<int>(i % 4);
-          const std::uint32_t triangle = tree.triangle_indices[i];
-          ASSERT_EQ(block.triangle[lane], triangle);
-          const auto& c = scene.soup.corners[triangle];
-          for (int axis = 0; axis < 3; ++axis) {
-            EXPECT_EQ(block.a[axis][lane], c[0][axis]);
-            EXPECT_EQ(block.e1[axis][lane], c[1][axis] - c[0][axis]);
-            EXPECT_EQ(block.e2[axis][lane], c[2][axis] - c[0][axis]);
-          }
-        }
+template <typename Lanes>
+void expectLeafBlocksHoldTheLeaves(const KdTree& tree, const TriangleSoup& soup) {
+  constexpr std::uint32_t kWidth = Lanes::kWidth;
+  const std::vector<TriangleBlock<Lanes>>& blocks = tree.leafBlocks(Lanes());
+  ASSERT_EQ(blocks.size(), (tree.triangle_indices.size() + kWidth - 1) / kWidth);
+  std::vector<bool> covered(kWidth * blocks.size(), false);
+  for (const KdNode& node : tree.nodes) {
+    if (!node.isLeaf() || node.leafTriangles().count == 0) continue;
+    const TriangleRun run = node.leafTriangles();
+    EXPECT_EQ(run.first % kWidth, 0u);
+    for (std::uint32_t i = run.first; i < run.first + run.count; ++i) {
+      covered[i] = true;
+      const TriangleBlock<Lanes>& block = blocks[i / kWidth];
+      const int lane = static_cast<int>(i % kWidth);
+      const std::uint32_t triangle = tree.triangle_indices[i];
+      ASSERT_EQ(block.triangle[lane], triangle);
+      const auto& c = soup.corners[triangle];
+      for (int axis = 0; axis < 3; ++axis) {
+        EXPECT_EQ(block.a[axis][lane], c[0][axis]);
+        EXPECT_EQ(block.e1[axis][lane], c[1][axis] - c[0][axis]);
+        EXPECT_EQ(block.e2[axis][lane], c[2][axis] - c[0][axis]);
       }
-      for (std::size_t i = 0; i < covered.size(); ++i)
-        if (!covered[i]) EXPECT_TRUE(std::isnan(tree.leaf_blocks[i / 4].a[0][i % 4])) << "lane " << i;
     }
   }
+  for (std::size_t i = 0; i < covered.size(); ++i)
+    if (!covered[i]) EXPECT_TRUE(std::isnan(blocks[i / kWidth].a[0][i % kWidth])) << "lane " << i;
 }
 
-// Leaves of up to four triangles cost one block test, so the SAH makes
-// fewer, fuller leaves.
+TEST(KdStructure, LeafBlocksHoldEachLeafsTrianglesFromABlocksStart) {
+  int trees = 0;
+  for (const NamedScene& scene : differentialScenes()) {
+    for (KdTreeOptions options : builderVariants()) {
+      if (options.leaf_block_width == 0) continue;
+      for (unsigned width : {4u, 8u}) {
+        options.leaf_block_width = width;
+        SCOPED_TRACE(scene.name + ", " + describe(options));
+        const KdTree tree = buildKdTree(scene.soup, options);
+        EXPECT_EQ(tree.leafBlocks(Lanes4()).empty(), width != 4 || tree.triangle_indices.empty());
+        EXPECT_EQ(tree.leafBlocks(Lanes8()).empty(), width != 8 || tree.triangle_indices.empty());
+        if (width == 4) expectLeafBlocksHoldTheLeaves<Lanes4>(tree, scene.soup);
+        else expectLeafBlocksHoldTheLeaves<Lanes8>(tree, scene.soup);
+        ++trees;
+      }
+    }
+  }
+  EXPECT_GT(trees, 10);
+}
+
+// Leaves of up to a block's triangles cost one block test, so the SAH
+// makes fewer, fuller leaves, the more so the wider the blocks.
 TEST(KdStructure, LeafBlocksMakeFewerFullerLeaves) {
   const TriangleSoup teapot(makeTeapot(10));
   KdTreeOptions options = fastOptions();
   options.termination_factor = 1;  // the greedy SAH
-  const KdTree single = buildKdTree(teapot, options);
-  options.leaf_blocks = true;
-  const KdTree blocked = buildKdTree(teapot, options);
-  EXPECT_LT(blocked.nodes.size(), single.nodes.size() * 3 / 4);
   const auto per_leaf = [](const KdTree& tree) {
     std::size_t full = 0;
     for (const KdNode& node : tree.nodes) full += node.isLeaf() && node.leafTriangles().count > 0;
     return static_cast<double>(tree.references) / static_cast<double>(full);
   };
-  EXPECT_GT(per_leaf(blocked), 1.5 * per_leaf(single));
+  const KdTree single = buildKdTree(teapot, options);
+  options.leaf_block_width = 4;
+  const KdTree four = buildKdTree(teapot, options);
+  options.leaf_block_width = 8;
+  const KdTree eight = buildKdTree(teapot, options);
+  EXPECT_LT(four.nodes.size(), single.nodes.size() * 3 / 4);
+  EXPECT_LT(eight.nodes.size(), four.nodes.size() * 3 / 4);
+  EXPECT_GT(per_leaf(four), 1.5 * per_leaf(single));
+  EXPECT_GT(per_leaf(eight), 1.3 * per_leaf(four));
 }
 
 TEST(KdStructure, ClassicMatchesTheAssignmentsLeafBound) {

@@ -28,17 +28,17 @@ std::vector<KdTreeOptions> allKdVariants() {
     options.bounds = bounds;
     variants.push_back(options);
   }
-  // Leaves as blocks of four, under the bench's quickest tree and under
-  // the assignment's tree searched in order (with its inner lists).
+  // Leaves as blocks of eight under the bench's quickest tree, of four
+  // under the assignment's tree searched in order (with its inner lists).
   KdTreeOptions quickest = fastOptions();
   quickest.termination_factor = 1;
   quickest.extra_depth = 0;
   quickest.empty_bonus = 0.3f;
-  quickest.leaf_blocks = true;
+  quickest.leaf_block_width = 8;
   variants.push_back(quickest);
   KdTreeOptions classic = classicOptions();
   classic.traversal = Traversal::ordered;
-  classic.leaf_blocks = true;
+  classic.leaf_block_width = 4;
   variants.push_back(classic);
   return variants;
 }
@@ -46,7 +46,7 @@ std::vector<KdTreeOptions> allKdVariants() {
 std::string describe(const KdTreeOptions& o) {
   std::string name = toString(o.split) + "/" + toString(o.straddle) + "/" + toString(o.bounds) + "/" + toString(o.traversal);
   if (o.termination_factor != 1) name += "/termination " + std::to_string(o.termination_factor);
-  if (o.leaf_blocks) name += "/leaf blocks";
+  if (o.leaf_block_width > 0) name += "/leaf blocks of " + std::to_string(o.leaf_block_width);
   return name;
 }
 

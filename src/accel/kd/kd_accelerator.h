@@ -93,38 +93,40 @@ private:
     return false;
   }
 
-  // A leaf's triangles: by blocks of four where the tree has them and the
-  // test is theirs, otherwise one by one.
+  // A leaf's triangles: by blocks where the tree has them and the test is
+  // theirs, otherwise one by one.
   template <typename Test, bool AnyHit, bool Counting>
   bool testLeaf(TriangleRun run, Search<Test>& search, Hit& nearest, QueryContext<Counting>& context) const {
     if constexpr (std::is_same_v<Test, MollerTrumboreTest>) {
-      if (!tree_.leaf_blocks.empty()) return testBlocks<AnyHit>(run, search, nearest, context);
+      if (tree_.options.leaf_block_width == 8) return testBlocks<Lanes8, AnyHit>(run, search, nearest, context);
+      if (tree_.options.leaf_block_width == 4) return testBlocks<Lanes4, AnyHit>(run, search, nearest, context);
     }
     return testTriangles<Test, AnyHit>(run, search, nearest, context);
   }
 
-  // One SSE test per block of four. The hits of a block are then taken in
-  // lane order, as the triangles would be one by one: a lane whose hit lies
+  // One SIMD test per block. The hits of a block are then taken in lane
+  // order, as the triangles would be one by one: a lane whose hit lies
   // beyond one found before it in the block is passed over. A repeated
   // triangle (straddlers lie in several leaves) is tested again rather
-  // than looked up in the mailbox: a test of four costs less.
-  template <bool AnyHit, bool Counting>
+  // than looked up in the mailbox: a test of a block costs less.
+  template <typename Lanes, bool AnyHit, bool Counting>
   bool testBlocks(TriangleRun run, Search<MollerTrumboreTest>& search, Hit& nearest,
                   QueryContext<Counting>& context) const {
-    constexpr std::uint32_t kWidth = TriangleBlock4::kWidth;
+    constexpr std::uint32_t kWidth = Lanes::kWidth;
     const std::uint32_t end = run.first + run.count;
+    const auto& blocks = tree_.leafBlocks(Lanes());
     for (std::uint32_t first = run.first; first < end; first += kWidth) {
-      const TriangleBlock4& block = tree_.leaf_blocks[first / kWidth];
+      const TriangleBlock<Lanes>& block = blocks[first / kWidth];
       context.counter.tests(std::min(kWidth, end - first));
-      Lanes4 t, u, v;
-      const int mask = block.intersect(search.prepared.four, search.t_max, t, u, v);
+      Lanes t, u, v;
+      const int mask = block.intersect(search.prepared.lanes(Lanes()), search.t_max, t, u, v);
       if (mask == 0) continue;
       if (AnyHit) {
         context.counter.found();
         search.found = true;
         return true;
       }
-      alignas(16) float ts[kWidth], us[kWidth], vs[kWidth];
+      alignas(32) float ts[kWidth], us[kWidth], vs[kWidth];
       t.store(ts);
       u.store(us);
       v.store(vs);

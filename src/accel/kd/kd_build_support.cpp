@@ -52,8 +52,9 @@ TriangleRun KdTreeWriter::appendTriangles(const std::vector<KdReference>& refere
 }
 
 void KdTreeWriter::alignToBlock() {
-  if (!tree_.options.leaf_blocks || tree_.triangle_indices.empty()) return;
-  while (tree_.triangle_indices.size() % TriangleBlock4::kWidth != 0)
+  const unsigned width = tree_.options.leaf_block_width;
+  if (width == 0 || tree_.triangle_indices.empty()) return;
+  while (tree_.triangle_indices.size() % width != 0)
     tree_.triangle_indices.push_back(tree_.triangle_indices.back());
 }
 
@@ -111,9 +112,10 @@ void KdTreeWriter::makeInner(std::uint32_t node, int axis, float split, std::uin
   tree_.nodes[node].makeInner(axis, split, above_child);
 }
 
-std::vector<TriangleBlock4> makeLeafBlocks(const KdTree& tree, const TriangleSoup& soup) {
-  constexpr std::uint32_t kWidth = TriangleBlock4::kWidth;
-  std::vector<TriangleBlock4> blocks((tree.triangle_indices.size() + kWidth - 1) / kWidth);
+template <typename Block>
+std::vector<Block> makeLeafBlocks(const KdTree& tree, const TriangleSoup& soup) {
+  constexpr std::uint32_t kWidth = Block::kWidth;
+  std::vector<Block> blocks((tree.triangle_indices.size() + kWidth - 1) / kWidth);
   for (const KdNode& node : tree.nodes) {
     if (!node.isLeaf()) continue;
     const TriangleRun run = node.leafTriangles();
@@ -123,6 +125,11 @@ std::vector<TriangleBlock4> makeLeafBlocks(const KdTree& tree, const TriangleSou
     }
   }
   return blocks;
+}
+
+void addLeafBlocks(KdTree& tree, const TriangleSoup& soup) {
+  if (tree.options.leaf_block_width == 4) tree.blocks4 = makeLeafBlocks<TriangleBlock4>(tree, soup);
+  if (tree.options.leaf_block_width == 8) tree.blocks8 = makeLeafBlocks<TriangleBlock8>(tree, soup);
 }
 
 Bounds3 tightBox(const std::vector<KdReference>& references, const Bounds3& cell) {

@@ -89,9 +89,10 @@ private:
   KdTree tree_;
 };
 
-// The leaves' triangles as blocks of four (KdTreeOptions::leaf_blocks),
-// block k holding triangle_indices[4k, 4k + 4) where a run covers them.
-std::vector<TriangleBlock4> makeLeafBlocks(const KdTree& tree, const TriangleSoup& soup);
+// The leaves' triangles as blocks of the options' width
+// (KdTreeOptions::leaf_block_width, none for 0), block k holding
+// triangle_indices[wk, wk + w) where a run covers them.
+void addLeafBlocks(KdTree& tree, const TriangleSoup& soup);
 
 // The box of the references, within the cell.
 Bounds3 tightBox(const std::vector<KdReference>& references, const Bounds3& cell);

@@ -10,7 +10,7 @@ KdTree buildKdTree(const TriangleSoup& soup, const KdTreeOptions& options) {
   auto start = std::chrono::steady_clock::now();
   KdTree tree = options.split == SplitMethod::middle ? buildMiddleSplitTree(soup, options)
                                                      : buildSahTree(soup, options);
-  if (options.leaf_blocks) tree.leaf_blocks = makeLeafBlocks(tree, soup);
+  addLeafBlocks(tree, soup);
   tree.build_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return tree;

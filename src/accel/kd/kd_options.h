@@ -55,11 +55,12 @@ struct KdTreeOptions {
   // diagonal of the cell, so that leaves hug the surface more closely.
   float termination_factor = 1.0f;
 
-  // Leaves as blocks of four triangles, precomputed for one SSE test of a
-  // ray against all four (Möller-Trumbore; other tests take the leaves'
-  // triangles one by one). The SAH then counts a leaf's tests in blocks, so
-  // that leaves of up to four triangles cost what one does.
-  bool leaf_blocks = false;
+  // 4 or 8: leaves as blocks of this many triangles, precomputed for one
+  // SSE or AVX test of a ray against all of them (Möller-Trumbore; other
+  // tests take the leaves' triangles one by one). The SAH then counts a
+  // leaf's tests in blocks, so that a leaf of up to a block's triangles
+  // costs what one does. 0: no blocks.
+  unsigned leaf_block_width = 0;
 
   // Threads building subtrees of the SAH tree (0: all cores). The tree is
   // the same, node for node, whatever the number.
@@ -67,10 +68,11 @@ struct KdTreeOptions {
 
   bool usesMailbox() const { return straddle != StraddlePolicy::node; }
 
-  // The tests a leaf of this many triangles costs: one per block of four
-  // with leaf blocks.
+  // The tests a leaf of this many triangles costs: one per block with leaf
+  // blocks.
   float leafTests(std::size_t triangles) const {
-    return static_cast<float>(leaf_blocks ? (triangles + 3) / 4 : triangles);
+    const std::size_t w = leaf_block_width;
+    return static_cast<float>(w > 0 ? (triangles + w - 1) / w : triangles);
   }
 };
 

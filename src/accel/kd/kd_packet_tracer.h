@@ -223,13 +223,20 @@ private:
                   Lanes& t, Lanes& u, Lanes& v) const {
     const auto& c = soup_.corners[triangle];
     if constexpr (std::is_same_v<Test, MollerTrumboreTest>) {
-      if (!leaf || tree_.leaf_blocks.empty()) return intersectMollerTrumborePacket(ray, c[0], c[1] - c[0], c[2] - c[0], t_max, t, u, v);
-      const TriangleBlock4& block = tree_.leaf_blocks[k / TriangleBlock4::kWidth];
-      const int lane = static_cast<int>(k % TriangleBlock4::kWidth);
-      return intersectMollerTrumborePacket(ray, block.corner(lane), block.edge1(lane), block.edge2(lane), t_max, t, u, v);
+      if (leaf && tree_.options.leaf_block_width == 8) return intersectFromBlock(ray, tree_.blocks8, k, t_max, t, u, v);
+      if (leaf && tree_.options.leaf_block_width == 4) return intersectFromBlock(ray, tree_.blocks4, k, t_max, t, u, v);
+      return intersectMollerTrumborePacket(ray, c[0], c[1] - c[0], c[2] - c[0], t_max, t, u, v);
     } else {
       return intersectOptimizedPacket(ray, c[0], c[1], c[2], t_max, t, u, v);
     }
+  }
+
+  template <typename Block>
+  static Lanes intersectFromBlock(const RayPacket<Lanes>& ray, const std::vector<Block>& blocks, std::uint32_t k,
+                                  Lanes t_max, Lanes& t, Lanes& u, Lanes& v) {
+    const Block& block = blocks[k / Block::kWidth];
+    const int lane = static_cast<int>(k % Block::kWidth);
+    return intersectMollerTrumborePacket(ray, block.corner(lane), block.edge1(lane), block.edge2(lane), t_max, t, u, v);
   }
 
   const KdAccelerator& accelerator_;

@@ -56,11 +56,12 @@ struct KdTree {
   // Each node's box (its cell, or its tight box) where the traversal needs
   // them: recursive, or tight bounds. Otherwise the root's alone.
   std::vector<Bounds3> boxes;
-  // With leaf blocks each leaf's run begins at a multiple of four, so that
-  // leaf_blocks[first / 4] onwards hold its triangles; the gaps between
+  // With leaf blocks of width w each leaf's run begins at a multiple of w,
+  // so that block first / w onwards holds its triangles; the gaps between
   // runs repeat a triangle and belong to no run.
   std::vector<std::uint32_t> triangle_indices;
-  std::vector<TriangleBlock4> leaf_blocks;
+  std::vector<TriangleBlock4> blocks4;  // the leaf blocks of width 4
+  std::vector<TriangleBlock8> blocks8;  // or 8
 
   // Figures of the build.
   unsigned max_depth = 0;
@@ -78,10 +79,13 @@ struct KdTree {
     return inner_lists.empty() ? TriangleRun{} : inner_lists[index];
   }
 
+  const std::vector<TriangleBlock4>& leafBlocks(Lanes4) const { return blocks4; }
+  const std::vector<TriangleBlock8>& leafBlocks(Lanes8) const { return blocks8; }
+
   std::size_t bytes() const {
     return nodes.size() * sizeof(KdNode) + inner_lists.size() * sizeof(TriangleRun) +
            boxes.size() * sizeof(Bounds3) + triangle_indices.size() * sizeof(std::uint32_t) +
-           leaf_blocks.size() * sizeof(TriangleBlock4);
+           blocks4.size() * sizeof(TriangleBlock4) + blocks8.size() * sizeof(TriangleBlock8);
   }
 };
 
