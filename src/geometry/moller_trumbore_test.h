@@ -88,33 +88,35 @@ inline Mask1 lessEqual(Lanes1 a, Lanes1 b) { return {a.v <= b.v}; }
 // The test in the engine's Test interface (triangle_tests.h): the edges
 // from the corners, u and v turned into the weights of a and b.
 struct MollerTrumboreTest {
+  // The ray, and broadcast to the eight lanes of a block (the first four
+  // of which serve a block of four).
   struct Prepared {
     Ray ray;
-    moller_trumbore::RayLanes<Lanes1> one;
-    moller_trumbore::RayLanes<Lanes4> four;
     moller_trumbore::RayLanes<Lanes8> eight;
 
-    // The ray in as many lanes as a block of triangles has.
-    const moller_trumbore::RayLanes<Lanes4>& lanes(Lanes4) const { return four; }
     const moller_trumbore::RayLanes<Lanes8>& lanes(Lanes8) const { return eight; }
+    moller_trumbore::RayLanes<Lanes4> lanes(Lanes4) const {
+      const auto low = [](const moller_trumbore::Vector<Lanes8>& v) {
+        return moller_trumbore::Vector<Lanes4>{v.x.low(), v.y.low(), v.z.low()};
+      };
+      return {low(eight.origin), low(eight.direction)};
+    }
   };
 
   static Prepared prepare(const Ray& ray) {
-    return {ray, broadcast<Lanes1>(ray), broadcast<Lanes4>(ray), broadcast<Lanes8>(ray)};
-  }
-
-  template <typename Lanes>
-  static moller_trumbore::RayLanes<Lanes> broadcast(const Ray& ray) {
     const Vec3 &o = ray.origin, &d = ray.direction;
-    return {{Lanes::broadcast(o.x), Lanes::broadcast(o.y), Lanes::broadcast(o.z)},
-            {Lanes::broadcast(d.x), Lanes::broadcast(d.y), Lanes::broadcast(d.z)}};
+    return {ray,
+            {{Lanes8::broadcast(o.x), Lanes8::broadcast(o.y), Lanes8::broadcast(o.z)},
+             {Lanes8::broadcast(d.x), Lanes8::broadcast(d.y), Lanes8::broadcast(d.z)}}};
   }
 
   static bool intersect(const Prepared& ray, const Vec3& a, const Vec3& b, const Vec3& c, float t_max, Hit& hit) {
     using V = moller_trumbore::Vector<Lanes1>;
     const Vec3 e1 = b - a, e2 = c - a;
+    const Vec3 &o = ray.ray.origin, &d = ray.ray.direction;
+    const moller_trumbore::RayLanes<Lanes1> one{{{o.x}, {o.y}, {o.z}}, {{d.x}, {d.y}, {d.z}}};
     Lanes1 t, u, v;
-    if (!moller_trumbore::intersect(ray.one, V{{a.x}, {a.y}, {a.z}}, V{{e1.x}, {e1.y}, {e1.z}},
+    if (!moller_trumbore::intersect(one, V{{a.x}, {a.y}, {a.z}}, V{{e1.x}, {e1.y}, {e1.z}},
                                     V{{e2.x}, {e2.y}, {e2.z}}, Lanes1{t_max}, t, u, v))
       return false;
     hit = hitFrom(t.v, u.v, v.v);
