@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """The ladder: the course scene (the built-in teapot, 256 x 256, course camera)
 traced by brute force, by the assignment's tree, and by the tree with each of
-the assignment's remarks switched on in turn, up to the fastest preset.
+the assignment's remarks switched on in turn, up to the fastest preset; then
+the benchmark's quickest tree, step by step.
 
 Runs build/kdtrace for each step, prints a Markdown table and, with --readme,
 writes it into README.md between the ladder markers.
@@ -36,11 +37,18 @@ STEPS = [
                              "--straddle", "clip", "--split", "sah", "--leaf-size", "1"]),
     ("fast", ["--accel", "fast"]),
 ]
-# What the target of 3 tests per hit costs in trace time: the benchmark's
-# quickest tree, fast without its refinement beyond the greedy SAH and with
-# a larger empty bonus.
-TRADE_OFF = ("quickest (bench): fast, termination factor 1, no extra depth, empty bonus 0.3",
-             ["--accel", "fast", "--termination-factor", "1", "--extra-depth", "0", "--empty-bonus", "0.3"])
+# What the target of 3 tests per hit costs in trace time, and what a trace
+# gains from tests made for SIMD: fast without its refinement beyond the
+# greedy SAH and with a larger empty bonus, then with Möller-Trumbore's
+# test, then with leaves as blocks of four and eight triangles tested at
+# once: the last is the benchmark's quickest tree.
+QUICKEST = ["--accel", "fast", "--termination-factor", "1", "--extra-depth", "0", "--empty-bonus", "0.3"]
+TRADE_OFFS = [
+    ("greedy: fast, termination factor 1, no extra depth, empty bonus 0.3", QUICKEST),
+    ("+ Möller-Trumbore test", QUICKEST + ["--test", "moller-trumbore"]),
+    ("+ leaf blocks of 4 (SSE)", QUICKEST + ["--test", "moller-trumbore", "--leaf-blocks", "4"]),
+    ("+ leaf blocks of 8 (AVX): quickest (bench)", QUICKEST + ["--test", "moller-trumbore", "--leaf-blocks", "8"]),
+]
 
 
 def cpu_name():
@@ -92,7 +100,7 @@ def main():
     arguments = parser.parse_args()
     if not os.access(KDTRACE, os.X_OK):
         sys.exit("ladder.py: build/kdtrace is missing: run scripts/setup first")
-    steps = STEPS + [TRADE_OFF]
+    steps = STEPS + TRADE_OFFS
     times = {name: [] for name, _ in steps}
     with tempfile.TemporaryDirectory() as directory:
         rows = []

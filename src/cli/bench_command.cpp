@@ -235,22 +235,24 @@ void scalingStudy(const BenchArguments& a) {
     auto row = [&](const char* system, double build, double seconds, const ImageCounts& counts) {
       csv << system << "," << soup.size() << "," << build << "," << seconds / (256.0 * 256 + counts.hits) << "\n";
     };
-    auto engine = [&](const char* system, const auto& structure, double build, int runs) {
-      using Structure = std::decay_t<decltype(structure)>;
+    // Brute force and the classic tree with the course's test; the
+    // engine's tree with the bench's.
+    auto engine = [&](const char* system, const auto& structure, double build, int runs, auto test) {
+      using Queries = EngineQueries<std::decay_t<decltype(structure)>, decltype(test)>;
       ImageCounts counts;
       double seconds = medianSeconds(runs, [&] {
-        counts = traceImage(camera, lighting, 256, 256, 1,
-                            [&] { return SingleRayWorker<EngineQueries<Structure>>{EngineQueries<Structure>(structure)}; });
+        counts = traceImage(camera, lighting, 256, 256, 1, [&] { return SingleRayWorker<Queries>{Queries(structure)}; });
       });
       row(system, build, seconds, counts);
     };
-    if (soup.size() <= 7000) engine("brute", BruteForce(soup), 0.0, 1);
+    if (soup.size() <= 7000) engine("brute", BruteForce(soup), 0.0, 1, OptimizedTest{});
     const KdAccelerator classic(soup, buildKdTree(soup, classicOptions()));
-    engine("classic", classic, classic.tree().build_seconds, a.runs);
+    engine("classic", classic, classic.tree().build_seconds, a.runs, OptimizedTest{});
     KdTreeOptions engine_options = a.choice.kd;
     engine_options.build_threads = 1;
     const KdAccelerator tree(soup, buildKdTree(soup, engine_options));
-    engine("kdtrace", tree, tree.tree().build_seconds, a.runs);  // with the course's test, as classic
+    if (a.test == "optimized") engine("kdtrace", tree, tree.tree().build_seconds, a.runs, OptimizedTest{});
+    else engine("kdtrace", tree, tree.tree().build_seconds, a.runs, MollerTrumboreTest{});
 #ifdef KDTRACE_HAVE_EMBREE
     const EmbreeScene embree(mesh, 1);
     ImageCounts counts;
