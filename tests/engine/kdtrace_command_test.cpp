@@ -149,11 +149,14 @@ TEST_F(KdtraceCommand, BenchReportsEverySystemsFigures) {
   }
   EXPECT_EQ(engine_rows, 6);  // single rays, 4- and 8-wide packets, 1 and 2 threads
   EXPECT_NE(result.out.find("teapot: 6320 triangles"), std::string::npos) << result.out;
-  // By default fast without its refinement beyond the greedy SAH, with a larger empty bonus.
+  // By default fast without its refinement beyond the greedy SAH, with a
+  // larger empty bonus and leaf blocks of eight, tested by Möller-Trumbore.
   EXPECT_EQ(bench["accelerator"]["name"], "fast");
   EXPECT_FLOAT_EQ(bench["accelerator"]["termination_factor"].get<float>(), 1.0f);
   EXPECT_EQ(bench["accelerator"]["extra_depth"], 0);
   EXPECT_FLOAT_EQ(bench["accelerator"]["empty_bonus"].get<float>(), 0.3f);
+  EXPECT_EQ(bench["accelerator"]["leaf_block_width"], 8);
+  EXPECT_EQ(bench["test"], "moller-trumbore");
 }
 
 TEST_F(KdtraceCommand, BenchTakesTheTreesOptionsButNotBruteForce) {
@@ -161,6 +164,11 @@ TEST_F(KdtraceCommand, BenchTakesTheTreesOptionsButNotBruteForce) {
                               "--json bench.json");
   ASSERT_EQ(refined.exit_code, 0) << refined.err;
   EXPECT_FLOAT_EQ(json("bench.json")["accelerator"]["termination_factor"].get<float>(), 1.3f);
+  CommandResult course = run("bench --scenes teapot --runs 1 --threads 1 --test optimized --json bench.json");
+  ASSERT_EQ(course.exit_code, 0) << course.err;
+  EXPECT_EQ(json("bench.json")["test"], "optimized");
+  CommandResult blocks = run("render --leaf-blocks 5");
+  EXPECT_NE(blocks.exit_code, 0);
   CommandResult brute = run("bench --scenes teapot --accel brute");
   EXPECT_NE(brute.exit_code, 0);
   EXPECT_NE(brute.err.find("not a k-d tree"), std::string::npos) << brute.err;

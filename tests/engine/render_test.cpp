@@ -28,6 +28,15 @@ std::vector<AcceleratorChoice> ladder() {
   o.leaf_size = 1;
   add("+ sah", o);
   add("fast", fastOptions());
+  KdTreeOptions quickest = fastOptions();
+  quickest.termination_factor = 1;
+  quickest.extra_depth = 0;
+  quickest.empty_bonus = 0.3f;
+  add("greedy", quickest);
+  quickest.leaf_block_width = 4;
+  add("+ leaf blocks of 4", quickest);
+  quickest.leaf_block_width = 8;
+  add("+ leaf blocks of 8", quickest);
   return choices;
 }
 
@@ -37,7 +46,8 @@ TEST(Render, EveryAcceleratorGivesBruteForcesImageOnTheCourseScene) {
   const Camera camera = Camera::course(256, 256);
   RenderSettings settings;
   settings.counting = false;
-  for (TriangleTestKind test : {TriangleTestKind::optimized, TriangleTestKind::watertight}) {
+  for (TriangleTestKind test :
+       {TriangleTestKind::optimized, TriangleTestKind::watertight, TriangleTestKind::moller_trumbore}) {
     settings.test = test;
     RenderResult brute = render(mesh, BruteForce(soup), camera, CourseLighting(), settings);
     for (const AcceleratorChoice& choice : ladder()) {
