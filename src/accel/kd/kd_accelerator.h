@@ -167,16 +167,20 @@ private:
     return testTriangles<Test, AnyHit>(tree_.ownTriangles(index), search, nearest, context);
   }
 
+  // Chooses the loop for the tree: tight boxes or cells, inner lists or
+  // none, each compiled apart so that the loop tests neither per step.
   template <typename Test, bool AnyHit, bool Counting>
   void visitInOrder(const Ray& ray, Search<Test>& search, Hit& nearest,
                     QueryContext<Counting>& context) const {
-    if (tree_.options.bounds == ChildBounds::tight)
-      visitBoxesOrCellsInOrder<Test, AnyHit, true>(ray, search, nearest, context);
-    else
-      visitBoxesOrCellsInOrder<Test, AnyHit, false>(ray, search, nearest, context);
+    const bool tight = tree_.options.bounds == ChildBounds::tight;
+    if (!tree_.inner_lists.empty())
+      return tight ? visitBoxesOrCellsInOrder<Test, AnyHit, true, true>(ray, search, nearest, context)
+                   : visitBoxesOrCellsInOrder<Test, AnyHit, false, true>(ray, search, nearest, context);
+    return tight ? visitBoxesOrCellsInOrder<Test, AnyHit, true, false>(ray, search, nearest, context)
+                 : visitBoxesOrCellsInOrder<Test, AnyHit, false, false>(ray, search, nearest, context);
   }
 
-  template <typename Test, bool AnyHit, bool Tight, bool Counting>
+  template <typename Test, bool AnyHit, bool Tight, bool InnerLists, bool Counting>
   void visitBoxesOrCellsInOrder(const Ray& ray, Search<Test>& search, Hit& nearest,
                                 QueryContext<Counting>& context) const {
     TraversalEntry current{0, 0, 0};
@@ -185,7 +189,6 @@ private:
     const Vec3 inverse_direction = Tight ? Vec3() : Vec3(1 / d.x, 1 / d.y, 1 / d.z);
     if (!tree_.boxes[0].intersect(ray, search.t_max, current.t_enter, current.t_exit)) return;
     std::size_t stack_size = 0;
-    const bool inner_lists = !tree_.inner_lists.empty();
     while (true) {
       // Down to a leaf, pushing the far children the ray also crosses.
       bool reached_leaf = true;
@@ -195,7 +198,7 @@ private:
         // split is weighed.
         __builtin_prefetch(&tree_.nodes[node.aboveChild()]);
         context.counter.step();
-        if (inner_lists) {
+        if constexpr (InnerLists) {
           const TriangleRun run = tree_.inner_lists[current.node];
           if (run.count > 0 && testTriangles<Test, AnyHit>(run, search, nearest, context)) return;
         }
