@@ -69,10 +69,10 @@ struct KdTreeOptions {
   bool usesMailbox() const { return straddle != StraddlePolicy::node; }
 
   // The tests a leaf of this many triangles costs: one per block with leaf
-  // blocks.
+  // blocks. (A shift, not a division: the SAH's sweep asks at every event.)
   float leafTests(std::size_t triangles) const {
-    const std::size_t w = leaf_block_width;
-    return static_cast<float>(w > 0 ? (triangles + w - 1) / w : triangles);
+    const unsigned w = leaf_block_width;
+    return static_cast<float>(w > 0 ? (triangles + w - 1) >> __builtin_ctz(w) : triangles);
   }
 };
 

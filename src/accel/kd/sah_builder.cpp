@@ -9,29 +9,18 @@
 
 #include "accel/kd/kd_build_support.h"
 #include "accel/kd/kd_builder.h"
+#include "accel/kd/sah_event.h"
 
 #include <algorithm>
 #include <array>
 #include <future>
 #include <limits>
+#include <stdexcept>
+#include <string>
 #include <thread>
 
 namespace kdtrace {
 namespace {
-
-enum EventType : std::uint8_t { kEnd = 0, kPlanar = 1, kStart = 2 };
-
-struct Event {
-  float position;
-  std::uint32_t triangle;
-  EventType type;
-
-  // By position; at one position ends before planars before starts, which
-  // the sweep relies on.
-  bool operator<(const Event& o) const {
-    return position < o.position || (position == o.position && type < o.type);
-  }
-};
 
 using EventLists = std::array<std::vector<Event>, 3>;
 
@@ -136,13 +125,13 @@ private:
   static std::vector<KdReference> trianglesOf(const std::vector<Event>& events) {
     std::vector<KdReference> triangles;
     for (const Event& e : events)
-      if (e.type != kEnd) triangles.push_back({e.triangle, Bounds3()});
+      if (e.type() != kEnd) triangles.push_back({e.triangle(), Bounds3()});
     return triangles;
   }
 
   static std::size_t countOf(const std::vector<Event>& events) {
     return static_cast<std::size_t>(std::count_if(events.begin(), events.end(),
-                                                  [](const Event& e) { return e.type != kEnd; }));
+                                                  [](const Event& e) { return e.type() != kEnd; }));
   }
 
   // count: the node's triangles, countOf(events[0]).
@@ -209,8 +198,8 @@ private:
       // The events are sorted: each axis's first and last give the box.
       box = Bounds3();
       for (int axis = 0; axis < 3 && !events[axis].empty(); ++axis) {
-        box.lo[axis] = std::max(cell.lo[axis], events[axis].front().position);
-        box.hi[axis] = std::min(cell.hi[axis], events[axis].back().position);
+        box.lo[axis] = std::max(cell.lo[axis], events[axis].front().position());
+        box.hi[axis] = std::min(cell.hi[axis], events[axis].back().position());
       }
     }
     buildNode(events, box, lineage, count);
@@ -234,11 +223,12 @@ private:
       const SplitCost cost(options_, box, axis, count);
       std::size_t below = 0, above = count;
       for (std::size_t i = 0; i < list.size();) {
-        float position = list[i].position;
+        const float position = list[i].position();
+        const std::uint32_t here = list[i].positionKey();
         std::size_t ending = 0, planar = 0, starting = 0;
-        for (; i < list.size() && list[i].position == position && list[i].type == kEnd; ++i) ++ending;
-        for (; i < list.size() && list[i].position == position && list[i].type == kPlanar; ++i) ++planar;
-        for (; i < list.size() && list[i].position == position && list[i].type == kStart; ++i) ++starting;
+        for (; i < list.size() && list[i].positionKey() == here && list[i].type() == kEnd; ++i) ++ending;
+        for (; i < list.size() && list[i].positionKey() == here && list[i].type() == kPlanar; ++i) ++planar;
+        for (; i < list.size() && list[i].positionKey() == here && list[i].type() == kStart; ++i) ++starting;
         above -= planar + ending;
         if (box.lo[axis] < position && position < box.hi[axis]) {
           float planar_below = cost(position, below + planar, above);
@@ -268,8 +258,9 @@ private:
     // Sides as classify() assigns them, triangles lying in the plane below.
     std::size_t below = 0, above = 0;
     for (const Event& e : events[axis]) {
-      if ((e.type == kStart && e.position < position) || (e.type == kPlanar && e.position <= position)) ++below;
-      if (e.type != kStart && e.position > position) ++above;
+      const float p = e.position();
+      if ((e.type() == kStart && p < position) || (e.type() == kPlanar && p <= position)) ++below;
+      if (e.type() != kStart && p > position) ++above;
     }
     const float c = SplitCost(options_, box, axis, count)(position, below, above);
     if (c < best.cost) best = {axis, position, true, c, below, above};
@@ -277,16 +268,16 @@ private:
 
   void classify(const EventLists& events, const Split& split) {
     for (const Event& e : events[0])
-      if (e.type != kEnd) side_[e.triangle] = kBoth;
+      if (e.type() != kEnd) side_[e.triangle()] = kBoth;
     for (const Event& e : events[split.axis]) {
-      if (e.type == kEnd && e.position <= split.position) {
-        side_[e.triangle] = kBelow;
-      } else if (e.type == kStart && e.position >= split.position) {
-        side_[e.triangle] = kAbove;
-      } else if (e.type == kPlanar) {
-        bool below = e.position < split.position ||
-                     (e.position == split.position && split.planar_below);
-        side_[e.triangle] = below ? kBelow : kAbove;
+      const float p = e.position();
+      if (e.type() == kEnd && p <= split.position) {
+        side_[e.triangle()] = kBelow;
+      } else if (e.type() == kStart && p >= split.position) {
+        side_[e.triangle()] = kAbove;
+      } else if (e.type() == kPlanar) {
+        bool below = p < split.position || (p == split.position && split.planar_below);
+        side_[e.triangle()] = below ? kBelow : kAbove;
       }
     }
   }
@@ -298,20 +289,20 @@ private:
   void distribute(EventLists& events, const Bounds3& below_cell, const Bounds3& above_cell,
                   EventLists& below, EventLists& above, std::vector<KdReference>& here) {
     for (const Event& e : events[0])
-      if (e.type != kEnd && side_[e.triangle] == kBoth) here.push_back({e.triangle, Bounds3()});
+      if (e.type() != kEnd && side_[e.triangle()] == kBoth) here.push_back({e.triangle(), Bounds3()});
     const bool clip_straddlers = options_.straddle != StraddlePolicy::node;
     const std::size_t room = clip_straddlers ? 2 * here.size() : 0;  // at most two events per axis each
     for (int axis = 0; axis < 3; ++axis) {
       std::size_t below_count = 0, above_count = 0;
       for (const Event& e : events[axis]) {
-        below_count += side_[e.triangle] == kBelow;
-        above_count += side_[e.triangle] == kAbove;
+        below_count += side_[e.triangle()] == kBelow;
+        above_count += side_[e.triangle()] == kAbove;
       }
       below[axis].reserve(below_count + room);
       above[axis].reserve(above_count + room);
       for (const Event& e : events[axis]) {
-        if (side_[e.triangle] == kBelow) below[axis].push_back(e);
-        else if (side_[e.triangle] == kAbove) above[axis].push_back(e);
+        if (side_[e.triangle()] == kBelow) below[axis].push_back(e);
+        else if (side_[e.triangle()] == kAbove) above[axis].push_back(e);
       }
       std::vector<Event>().swap(events[axis]);
     }
@@ -335,8 +326,8 @@ private:
   }
 
   // Sorts the fresh events and merges them into the sorted list in place,
-  // from the back (the list has room for them), in std::merge's order: of
-  // equal events the list's come first.
+  // from the back (the list has room for them). No two events are equal: a
+  // straddler's old events stayed behind.
   static void mergeInto(std::vector<Event>& fresh, std::vector<Event>& list) {
     std::sort(fresh.begin(), fresh.end());
     std::size_t i = list.size(), j = fresh.size();
@@ -359,6 +350,8 @@ private:
 }  // namespace
 
 KdTree buildSahTree(const TriangleSoup& soup, const KdTreeOptions& options) {
+  if (soup.size() >= Event::kTriangleLimit)
+    throw std::length_error("the SAH build takes at most " + std::to_string(Event::kTriangleLimit - 1) + " triangles");
   unsigned threads = options.build_threads > 0 ? options.build_threads : std::max(1u, std::thread::hardware_concurrency());
   unsigned fork_levels = 0;
   while ((1u << fork_levels) < threads) ++fork_levels;

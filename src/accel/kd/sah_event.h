@@ -1,0 +1,53 @@
+#pragma once
+// An event of the SAH build (Wald and Havran 2006): where a triangle's box
+// begins or ends on one axis, or lies flat. Eight bytes that sort as one
+// integer: the position's bits made monotonic, then the type, then the
+// triangle. So the events sort by position, at one position ends before
+// planars before starts (which the sweep relies on), and ties fall to the
+// triangle, an order that does not depend on how the events came.
+
+#include <cstdint>
+#include <cstring>
+
+namespace kdtrace {
+
+enum EventType : std::uint8_t { kEnd = 0, kPlanar = 1, kStart = 2 };
+
+class Event {
+public:
+  // Triangle indices below this fit beside the type.
+  static constexpr std::uint32_t kTriangleLimit = 1u << 30;
+
+  Event() : key_(0) {}
+  Event(float position, std::uint32_t triangle, EventType type)
+      : key_(std::uint64_t(monotonic(position)) << 32 | std::uint64_t(type) << 30 | triangle) {}
+
+  float position() const { return fromMonotonic(positionKey()); }
+  // Equal for equal positions (-0 is stored as +0).
+  std::uint32_t positionKey() const { return static_cast<std::uint32_t>(key_ >> 32); }
+  EventType type() const { return static_cast<EventType>((key_ >> 30) & 3u); }
+  std::uint32_t triangle() const { return static_cast<std::uint32_t>(key_) & (kTriangleLimit - 1); }
+
+  bool operator<(const Event& o) const { return key_ < o.key_; }
+
+private:
+  // A float's bits as an unsigned integer that orders as the float does
+  // (finite values; -0 becomes +0 first, as they compare equal).
+  static std::uint32_t monotonic(float x) {
+    x += 0.0f;
+    std::uint32_t bits;
+    std::memcpy(&bits, &x, sizeof bits);
+    return (bits & 0x80000000u) ? ~bits : bits | 0x80000000u;
+  }
+  static float fromMonotonic(std::uint32_t key) {
+    const std::uint32_t bits = (key & 0x80000000u) ? key & 0x7fffffffu : ~key;
+    float x;
+    std::memcpy(&x, &bits, sizeof x);
+    return x;
+  }
+
+  std::uint64_t key_;
+};
+static_assert(sizeof(Event) == 8, "events are eight bytes");
+
+}  // namespace kdtrace
