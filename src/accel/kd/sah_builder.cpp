@@ -232,7 +232,7 @@ private:
         above -= planar + ending;
         if (box.lo[axis] < position && position < box.hi[axis]) {
           float planar_below = cost(position, below + planar, above);
-          float planar_above = cost(position, below, above + planar);
+          float planar_above = planar == 0 ? planar_below : cost(position, below, above + planar);
           float c = std::min(planar_below, planar_above);
           if (c < best.cost) {
             const bool below_side = planar_below <= planar_above;
@@ -257,10 +257,11 @@ private:
     if (!(box.lo[axis] < position && position < box.hi[axis])) return;
     // Sides as classify() assigns them, triangles lying in the plane below.
     std::size_t below = 0, above = 0;
+    const std::uint32_t middle = Event::keyOf(position);
     for (const Event& e : events[axis]) {
-      const float p = e.position();
-      if ((e.type() == kStart && p < position) || (e.type() == kPlanar && p <= position)) ++below;
-      if (e.type() != kStart && p > position) ++above;
+      const std::uint32_t p = e.positionKey();
+      if ((e.type() == kStart && p < middle) || (e.type() == kPlanar && p <= middle)) ++below;
+      if (e.type() != kStart && p > middle) ++above;
     }
     const float c = SplitCost(options_, box, axis, count)(position, below, above);
     if (c < best.cost) best = {axis, position, true, c, below, above};
@@ -269,14 +270,15 @@ private:
   void classify(const EventLists& events, const Split& split) {
     for (const Event& e : events[0])
       if (e.type() != kEnd) side_[e.triangle()] = kBoth;
+    const std::uint32_t plane = Event::keyOf(split.position);
     for (const Event& e : events[split.axis]) {
-      const float p = e.position();
-      if (e.type() == kEnd && p <= split.position) {
+      const std::uint32_t p = e.positionKey();
+      if (e.type() == kEnd && p <= plane) {
         side_[e.triangle()] = kBelow;
-      } else if (e.type() == kStart && p >= split.position) {
+      } else if (e.type() == kStart && p >= plane) {
         side_[e.triangle()] = kAbove;
       } else if (e.type() == kPlanar) {
-        bool below = p < split.position || (p == split.position && split.planar_below);
+        bool below = p < plane || (p == plane && split.planar_below);
         side_[e.triangle()] = below ? kBelow : kAbove;
       }
     }

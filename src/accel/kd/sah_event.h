@@ -23,8 +23,10 @@ public:
       : key_(std::uint64_t(monotonic(position)) << 32 | std::uint64_t(type) << 30 | triangle) {}
 
   float position() const { return fromMonotonic(positionKey()); }
-  // Equal for equal positions (-0 is stored as +0).
+  // Ordered as the positions are, equal for equal ones (-0 is stored as
+  // +0): positions compare as these keys without being decoded.
   std::uint32_t positionKey() const { return static_cast<std::uint32_t>(key_ >> 32); }
+  static std::uint32_t keyOf(float position) { return monotonic(position); }
   EventType type() const { return static_cast<EventType>((key_ >> 30) & 3u); }
   std::uint32_t triangle() const { return static_cast<std::uint32_t>(key_) & (kTriangleLimit - 1); }
 
