@@ -8,6 +8,7 @@
 // way. The arithmetic is written out once, for one lane or several, so
 // that both give bit for bit the same answers.
 
+#include "geometry/lane_vector.h"
 #include "geometry/ray.h"
 #include "geometry/ray_packet.h"
 #include "geometry/simd_lanes.h"
@@ -15,30 +16,10 @@
 namespace kdtrace {
 namespace moller_trumbore {
 
-template <typename Lanes>
-struct Vector {
-  Lanes x, y, z;
-};
-
-template <typename Lanes>
-Lanes dot(const Vector<Lanes>& a, const Vector<Lanes>& b) {
-  return a.x * b.x + a.y * b.y + a.z * b.z;
-}
-
-template <typename Lanes>
-Vector<Lanes> cross(const Vector<Lanes>& a, const Vector<Lanes>& b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-
-template <typename Lanes>
-Vector<Lanes> minus(const Vector<Lanes>& a, const Vector<Lanes>& b) {
-  return {a.x - b.x, a.y - b.y, a.z - b.z};
-}
-
 // A ray's origin and direction in every lane.
 template <typename Lanes>
 struct RayLanes {
-  Vector<Lanes> origin, direction;
+  LaneVector<Lanes> origin, direction;
 };
 
 // The test for the triangles in the lanes (corner a, edges e1 = b - a and
@@ -46,12 +27,12 @@ struct RayLanes {
 // u, v >= 0, u + v <= 1 and 0 <= t <= t_max. No test of the determinant
 // is needed: a zero one makes u or v infinite or NaN, which fail them.
 template <typename Lanes>
-auto intersect(const RayLanes<Lanes>& ray, const Vector<Lanes>& a, const Vector<Lanes>& e1,
-                const Vector<Lanes>& e2, Lanes t_max, Lanes& t, Lanes& u, Lanes& v) {
-  const Vector<Lanes> p = cross(ray.direction, e2);
+auto intersect(const RayLanes<Lanes>& ray, const LaneVector<Lanes>& a, const LaneVector<Lanes>& e1,
+                const LaneVector<Lanes>& e2, Lanes t_max, Lanes& t, Lanes& u, Lanes& v) {
+  const LaneVector<Lanes> p = cross(ray.direction, e2);
   const Lanes inverse_determinant = Lanes::broadcast(1) / dot(e1, p);
-  const Vector<Lanes> s = minus(ray.origin, a);
-  const Vector<Lanes> q = cross(s, e1);
+  const LaneVector<Lanes> s = minus(ray.origin, a);
+  const LaneVector<Lanes> q = cross(s, e1);
   u = dot(s, p) * inverse_determinant;
   v = dot(ray.direction, q) * inverse_determinant;
   t = dot(e2, q) * inverse_determinant;
@@ -96,8 +77,8 @@ struct MollerTrumboreTest {
 
     const moller_trumbore::RayLanes<Lanes8>& lanes(Lanes8) const { return eight; }
     moller_trumbore::RayLanes<Lanes4> lanes(Lanes4) const {
-      const auto low = [](const moller_trumbore::Vector<Lanes8>& v) {
-        return moller_trumbore::Vector<Lanes4>{v.x.low(), v.y.low(), v.z.low()};
+      const auto low = [](const LaneVector<Lanes8>& v) {
+        return LaneVector<Lanes4>{v.x.low(), v.y.low(), v.z.low()};
       };
       return {low(eight.origin), low(eight.direction)};
     }
@@ -111,7 +92,7 @@ struct MollerTrumboreTest {
   }
 
   static bool intersect(const Prepared& ray, const Vec3& a, const Vec3& b, const Vec3& c, float t_max, Hit& hit) {
-    using V = moller_trumbore::Vector<Lanes1>;
+    using V = LaneVector<Lanes1>;
     const Vec3 e1 = b - a, e2 = c - a;
     const Vec3 &o = ray.ray.origin, &d = ray.ray.direction;
     const moller_trumbore::RayLanes<Lanes1> one{{{o.x}, {o.y}, {o.z}}, {{d.x}, {d.y}, {d.z}}};
@@ -133,14 +114,11 @@ struct MollerTrumboreTest {
 template <typename Lanes>
 Lanes intersectMollerTrumborePacket(const RayPacket<Lanes>& ray, const Vec3& a, const Vec3& e1, const Vec3& e2,
                                     Lanes t_max, Lanes& t, Lanes& u, Lanes& v) {
-  using V = moller_trumbore::Vector<Lanes>;
-  const auto broadcast = [](const Vec3& p) {
-    return V{Lanes::broadcast(p.x), Lanes::broadcast(p.y), Lanes::broadcast(p.z)};
-  };
   const moller_trumbore::RayLanes<Lanes> lanes{{ray.ox, ray.oy, ray.oz}, {ray.dx, ray.dy, ray.dz}};
   Lanes weight_b, weight_c;
   const Lanes mask =
-      moller_trumbore::intersect(lanes, broadcast(a), broadcast(e1), broadcast(e2), t_max, t, weight_b, weight_c);
+      moller_trumbore::intersect(lanes, broadcast<Lanes>(a), broadcast<Lanes>(e1), broadcast<Lanes>(e2), t_max, t, weight_b,
+                                 weight_c);
   u = Lanes::broadcast(1) - weight_b - weight_c;
   v = weight_b;
   return mask;

@@ -4,48 +4,18 @@
 // OptimizedTest, without fused multiply-adds: each lane gives bit for bit
 // the single ray's answer.
 
+#include "geometry/lane_vector.h"
 #include "geometry/ray.h"
 #include "geometry/ray_packet.h"
 
 namespace kdtrace {
-
-namespace optimized_test_packet {
-
-template <typename Lanes>
-struct Vec {
-  Lanes x, y, z;
-};
-
-template <typename Lanes>
-Lanes dot(const Vec<Lanes>& a, const Vec<Lanes>& b) {
-  return a.x * b.x + a.y * b.y + a.z * b.z;
-}
-
-// A triangle's vector, the same in every lane.
-template <typename Lanes>
-Vec<Lanes> broadcast(const Vec3& v) {
-  return {Lanes::broadcast(v.x), Lanes::broadcast(v.y), Lanes::broadcast(v.z)};
-}
-
-template <typename Lanes>
-Vec<Lanes> minus(const Vec<Lanes>& a, const Vec<Lanes>& b) {
-  return {a.x - b.x, a.y - b.y, a.z - b.z};
-}
-
-template <typename Lanes>
-Vec<Lanes> cross(const Vec<Lanes>& a, const Vec<Lanes>& b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-
-}  // namespace optimized_test_packet
 
 // The lanes where the ray meets the triangle (a, b, c) at 0 <= t <= t_max,
 // as a mask; t, u, v hold their answers.
 template <typename Lanes>
 Lanes intersectOptimizedPacket(const RayPacket<Lanes>& ray, const Vec3& a, const Vec3& b, const Vec3& c,
                                Lanes t_max, Lanes& t, Lanes& u, Lanes& v) {
-  using namespace optimized_test_packet;
-  using V = Vec<Lanes>;
+  using V = LaneVector<Lanes>;
   const Vec3 n3 = kdtrace::cross(b - a, c - a);
   const V normal = broadcast<Lanes>(n3);
   const V origin{ray.ox, ray.oy, ray.oz}, direction{ray.dx, ray.dy, ray.dz};

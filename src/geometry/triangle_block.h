@@ -50,7 +50,7 @@ struct alignas(32) TriangleBlock {
   }
 
 private:
-  static moller_trumbore::Vector<Lanes> load(const float (&v)[3][kWidth]) {
+  static LaneVector<Lanes> load(const float (&v)[3][kWidth]) {
     return {Lanes::load(v[0]), Lanes::load(v[1]), Lanes::load(v[2])};
   }
 };
