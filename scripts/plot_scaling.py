@@ -17,6 +17,8 @@ import matplotlib.pyplot as plt  # noqa: E402  (after choosing the backend)
 
 LABELS = {"brute": "brute force", "classic": "classic tree (assignment)", "kdtrace": "kdtrace (bench's default tree)",
           "embree": "Embree 3"}
+# One colour per system in both panels.
+COLOURS = {"brute": "tab:blue", "classic": "tab:orange", "kdtrace": "tab:green", "embree": "tab:red"}
 
 
 def read(path):
@@ -36,10 +38,10 @@ def main():
     series = read(sys.argv[1])
     figure, (trace_axes, build_axes) = plt.subplots(1, 2, figsize=(11, 4.5))
     for system, (triangles, build, per_ray) in series.items():
-        label = LABELS.get(system, system)
-        trace_axes.plot(triangles, per_ray, marker="o", label=label)
+        style = {"marker": "o", "label": LABELS.get(system, system), "color": COLOURS.get(system)}
+        trace_axes.plot(triangles, per_ray, **style)
         if system != "brute":
-            build_axes.plot(triangles, build, marker="o", label=label)
+            build_axes.plot(triangles, build, **style)
     trace_axes.set(xscale="log", yscale="log", xlabel="triangles", ylabel="trace time per ray (ns)",
                    title="Tracing (primary and shadow rays, 1 thread)")
     build_axes.set(xscale="log", yscale="log", xlabel="triangles", ylabel="build time (s)",

@@ -37,8 +37,9 @@ void addAcceleratorOptions(CLI::App& command, AcceleratorArguments& a) {
                      "(default 1; fast: 1.3, which lets leaves hug the surface)")
       ->check(CLI::Range(0.5f, 10.0f));
   command.add_option("--leaf-blocks", a.leaf_block_width,
-                     "leaves as blocks of 4 or 8 triangles, tested at once (SSE, AVX) with --test moller-trumbore")
-      ->check(CLI::IsMember({4u, 8u}));
+                     "leaves as blocks of 4 or 8 triangles, tested at once (SSE, AVX) with --test moller-trumbore; "
+                     "0: none (the presets'; the bench's tree: 8)")
+      ->check(CLI::IsMember({0, 4, 8}));
 }
 
 AcceleratorChoice finishChoice(const AcceleratorArguments& a) {
@@ -61,7 +62,7 @@ AcceleratorChoice finishChoice(const AcceleratorArguments& a) {
   if (a.intersection_cost > 0) kd.intersection_cost = a.intersection_cost;
   if (a.empty_bonus >= 0) kd.empty_bonus = a.empty_bonus;
   if (a.termination_factor > 0) kd.termination_factor = a.termination_factor;
-  if (a.leaf_block_width > 0) kd.leaf_block_width = a.leaf_block_width;
+  if (a.leaf_block_width >= 0) kd.leaf_block_width = static_cast<unsigned>(a.leaf_block_width);
   return choice;
 }
 

@@ -15,7 +15,7 @@ struct AcceleratorArguments {
   unsigned leaf_size = 0, max_depth = 0, build_threads = 0;
   int extra_depth = -1;
   float traversal_cost = -1, intersection_cost = -1, empty_bonus = -1, termination_factor = -1;
-  unsigned leaf_block_width = 0;
+  int leaf_block_width = -1;  // -1: the preset's
 };
 
 void addAcceleratorOptions(CLI::App& command, AcceleratorArguments& arguments);

@@ -164,9 +164,11 @@ TEST_F(KdtraceCommand, BenchTakesTheTreesOptionsButNotBruteForce) {
                               "--json bench.json");
   ASSERT_EQ(refined.exit_code, 0) << refined.err;
   EXPECT_FLOAT_EQ(json("bench.json")["accelerator"]["termination_factor"].get<float>(), 1.3f);
-  CommandResult course = run("bench --scenes teapot --runs 1 --threads 1 --test optimized --json bench.json");
+  CommandResult course =
+      run("bench --scenes teapot --runs 1 --threads 1 --test optimized --leaf-blocks 0 --json bench.json");
   ASSERT_EQ(course.exit_code, 0) << course.err;
   EXPECT_EQ(json("bench.json")["test"], "optimized");
+  EXPECT_EQ(json("bench.json")["accelerator"]["leaf_block_width"], 0);
   CommandResult blocks = run("render --leaf-blocks 5");
   EXPECT_NE(blocks.exit_code, 0);
   CommandResult brute = run("bench --scenes teapot --accel brute");
