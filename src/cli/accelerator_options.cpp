@@ -20,7 +20,7 @@ void addAcceleratorOptions(CLI::App& command, AcceleratorArguments& a) {
       ->check(CLI::IsMember({"recursive", "ordered"}));
   command.add_option("--leaf-size", a.leaf_size, "nodes with fewer triangles become leaves (classic: 16)")
       ->check(CLI::Range(1u, 1000000u));
-  command.add_option("--max-depth", a.max_depth, "depth limit (default: 8 + 1.3 log2 N)")
+  command.add_option("--max-depth", a.max_depth, "depth limit (default: 8 + 1.3 log2 N; N / w with leaf blocks of w)")
       ->check(CLI::Range(1u, 1000u));
   command.add_option("--extra-depth", a.extra_depth, "levels beyond the automatic depth limit (fast: 4)")
       ->check(CLI::Range(0, 100));

@@ -31,7 +31,10 @@ unsigned depthLimit(const KdTreeOptions& options, std::size_t triangles) {
   if (options.max_depth > 0) return options.max_depth;
   if (options.split == SplitMethod::middle && options.straddle == StraddlePolicy::node)
     return ~0u;
-  return 8 + static_cast<unsigned>(std::lround(1.3 * std::log2(std::max<std::size_t>(triangles, 1)))) +
+  // Leaves in blocks hold a block's triangles, not one: a tree over N
+  // triangles needs the levels of one over N / w.
+  const std::size_t leaves = triangles / std::max(1u, options.leaf_block_width);
+  return 8 + static_cast<unsigned>(std::lround(1.3 * std::log2(std::max<std::size_t>(leaves, 1)))) +
          options.extra_depth;
 }
 

@@ -28,8 +28,8 @@ std::vector<KdReference> initialReferences(const TriangleSoup& soup, Bounds3& sc
 Bounds3 boundsInCell(const TriangleSoup& soup, std::uint32_t triangle, const Bounds3& reference,
                      const Bounds3& cell, StraddlePolicy policy);
 
-// The depth limit for N triangles: the options' or 8 + 1.3 log2(N) plus
-// the options' extra depth.
+// The depth limit for N triangles: the options' or 8 + 1.3 log2(N / w) (w
+// the leaf blocks' width, 1 without blocks) plus the options' extra depth.
 unsigned depthLimit(const KdTreeOptions& options, std::size_t triangles);
 
 // The references a subtree may hold: a guard against input whose triangles
