@@ -2,7 +2,8 @@
 // Four or eight triangles laid out for one SIMD test of a ray against all
 // of them (Möller-Trumbore, SSE or AVX): each triangle's first corner and
 // two edges, component by component, computed once when the tree is built.
-// A lane left empty holds NaN corners, which no ray hits.
+// A lane left empty holds NaN corners, which no ray hits. Which triangle a
+// lane holds the tree's triangle indices say, read only for a hit.
 
 #include "geometry/moller_trumbore_test.h"
 
@@ -13,29 +14,26 @@
 namespace kdtrace {
 
 template <typename LanesType>
-struct alignas(32) TriangleBlock {
+struct alignas(alignof(LanesType)) TriangleBlock {
   using Lanes = LanesType;
   static constexpr int kWidth = Lanes::kWidth;
 
   // [component][lane], components x, y, z of a, then of e1, then of e2.
   float a[3][kWidth], e1[3][kWidth], e2[3][kWidth];
-  std::uint32_t triangle[kWidth];
 
   TriangleBlock() {
     const float nan = std::numeric_limits<float>::quiet_NaN();
     for (int axis = 0; axis < 3; ++axis)
       for (int lane = 0; lane < kWidth; ++lane) a[axis][lane] = e1[axis][lane] = e2[axis][lane] = nan;
-    for (std::uint32_t& t : triangle) t = 0;
   }
 
-  void set(int lane, std::uint32_t index, const std::array<Vec3, 3>& corners) {
+  void set(int lane, const std::array<Vec3, 3>& corners) {
     const Vec3 edge1 = corners[1] - corners[0], edge2 = corners[2] - corners[0];
     for (int axis = 0; axis < 3; ++axis) {
       a[axis][lane] = corners[0][axis];
       e1[axis][lane] = edge1[axis];
       e2[axis][lane] = edge2[axis];
     }
-    triangle[lane] = index;
   }
 
   // The lane's triangle as corner and edges.
@@ -57,6 +55,6 @@ private:
 
 using TriangleBlock4 = TriangleBlock<Lanes4>;
 using TriangleBlock8 = TriangleBlock<Lanes8>;
-static_assert(sizeof(TriangleBlock4) == 160 && sizeof(TriangleBlock8) == 320, "40 bytes a triangle");
+static_assert(sizeof(TriangleBlock4) == 144 && sizeof(TriangleBlock8) == 288, "36 bytes a triangle");
 
 }  // namespace kdtrace

@@ -91,7 +91,6 @@ void expectLeafBlocksHoldTheLeaves(const KdTree& tree, const TriangleSoup& soup)
       const TriangleBlock<Lanes>& block = blocks[i / kWidth];
       const int lane = static_cast<int>(i % kWidth);
       const std::uint32_t triangle = tree.triangle_indices[i];
-      ASSERT_EQ(block.triangle[lane], triangle);
       const auto& c = soup.corners[triangle];
       for (int axis = 0; axis < 3; ++axis) {
         EXPECT_EQ(block.a[axis][lane], c[0][axis]);

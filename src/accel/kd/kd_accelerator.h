@@ -133,7 +133,7 @@ private:
       for (std::uint32_t lane = 0; lane < kWidth; ++lane) {
         if (!(mask >> lane & 1)) continue;
         context.counter.found();
-        const std::uint32_t triangle = block.triangle[lane];
+        const std::uint32_t triangle = tree_.triangle_indices[first + lane];
         if (!(ts[lane] <= search.t_max) ||
             !replacesNearest(search.found, ts[lane], search.t_max, triangle, nearest.triangle))
           continue;

@@ -124,7 +124,7 @@ std::vector<Block> makeLeafBlocks(const KdTree& tree, const TriangleSoup& soup) 
     const TriangleRun run = node.leafTriangles();
     for (std::uint32_t i = run.first; i < run.first + run.count; ++i) {
       const std::uint32_t triangle = tree.triangle_indices[i];
-      blocks[i / kWidth].set(static_cast<int>(i % kWidth), triangle, soup.corners[triangle]);
+      blocks[i / kWidth].set(static_cast<int>(i % kWidth), soup.corners[triangle]);
     }
   }
   return blocks;
