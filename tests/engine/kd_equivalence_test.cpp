@@ -3,9 +3,9 @@
 // fused multiply-adds, so every path computes a test identically), the same
 // any-hit answers, on the teapot and on degenerate scenes, for rays from
 // outside, from inside, from split planes and with zero direction
-// components: 28 variants (24 combinations, the fast preset with either
-// bounds, two trees with leaf blocks) x 4 tests x 6 scenes x 3,000 rays,
-// 2 million queries of each kind. With Möller-Trumbore's test the leaf
+// components: 29 variants (24 combinations, the fast preset with either
+// bounds, three trees with leaf blocks) x 4 tests x 6 scenes x 3,000 rays,
+// 2.1 million queries of each kind. With Möller-Trumbore's test the leaf
 // blocks are tested a block at a time, with the others one by one.
 
 #include "accel/brute_force.h"

@@ -29,7 +29,8 @@ std::vector<KdTreeOptions> allKdVariants() {
     variants.push_back(options);
   }
   // Leaves as blocks of eight under the bench's quickest tree, of four
-  // under the assignment's tree searched in order (with its inner lists).
+  // under the assignment's tree searched in order (with its inner lists),
+  // of eight under the assignment's tree as it is (recursive).
   KdTreeOptions quickest = fastOptions();
   quickest.termination_factor = 1;
   quickest.extra_depth = 0;
@@ -40,6 +41,9 @@ std::vector<KdTreeOptions> allKdVariants() {
   classic.traversal = Traversal::ordered;
   classic.leaf_block_width = 4;
   variants.push_back(classic);
+  KdTreeOptions recursive = classicOptions();
+  recursive.leaf_block_width = 8;
+  variants.push_back(recursive);
   return variants;
 }
 
