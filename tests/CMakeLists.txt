@@ -12,6 +12,7 @@ add_executable(engine_tests
   engine/kd_structure_test.cpp
   engine/kdtrace_command_test.cpp
   engine/render_test.cpp
+  engine/sah_event_test.cpp
   engine/scene_loader_test.cpp
   engine/teapot_test.cpp
   engine/test_scenes.cpp)

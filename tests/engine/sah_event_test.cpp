@@ -1,0 +1,52 @@
+// The SAH build's events: eight bytes that sort as one integer must sort as
+// the sweep needs them (by position; at one position ends, then planars,
+// then starts) and give back exactly what they were made of.
+
+#include "accel/kd/sah_event.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+namespace kdtrace::testing {
+namespace {
+
+TEST(SahEvent, KeepsPositionTypeAndTriangle) {
+  for (float position : {0.0f, -0.0f, 1.5f, -1.5f, 1e-38f, -1e-38f, 3e38f, -3e38f}) {
+    const Event e(position, Event::kTriangleLimit - 1, kPlanar);
+    EXPECT_EQ(e.position(), position);
+    EXPECT_EQ(e.type(), kPlanar);
+    EXPECT_EQ(e.triangle(), Event::kTriangleLimit - 1);
+  }
+  // -0 is +0: the two compare equal, so they must be one position.
+  EXPECT_EQ(Event(-0.0f, 1, kEnd).positionKey(), Event(0.0f, 2, kStart).positionKey());
+  EXPECT_FALSE(std::signbit(Event(-0.0f, 1, kEnd).position()));
+}
+
+TEST(SahEvent, SortsByPositionThenEndsPlanarsStarts) {
+  std::mt19937 random(5);
+  std::uniform_int_distribution<int> grid(-20, 20), type(0, 2);
+  std::vector<Event> events;
+  for (std::uint32_t i = 0; i < 2000; ++i)
+    events.emplace_back(static_cast<float>(grid(random)) * 0.25f, i, static_cast<EventType>(type(random)));
+  std::sort(events.begin(), events.end());
+  for (std::size_t i = 1; i < events.size(); ++i) {
+    const Event &a = events[i - 1], &b = events[i];
+    ASSERT_LE(a.position(), b.position());
+    if (a.position() == b.position()) {
+      ASSERT_EQ(a.positionKey(), b.positionKey());
+      ASSERT_LE(a.type(), b.type());
+      if (a.type() == b.type()) ASSERT_LT(a.triangle(), b.triangle());
+    }
+    EXPECT_EQ(a.positionKey() < b.positionKey(), a.position() < b.position());
+  }
+  EXPECT_LT(Event::keyOf(-1.0f), Event::keyOf(0.5f));
+  EXPECT_LT(Event::keyOf(std::numeric_limits<float>::lowest()), Event::keyOf(-1.0f));
+}
+
+}  // namespace
+}  // namespace kdtrace::testing
