@@ -7,33 +7,46 @@
 // One mailbox per thread; a stamp per triangle makes "seen" exact, unlike
 // hashed mailboxes that forget under collisions.
 
-#include <algorithm>
 #include <cstdint>
-#include <vector>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <new>
 
 namespace kdtrace {
 
 class Mailbox {
 public:
-  explicit Mailbox(std::size_t triangles = 0) : stamps_(triangles, 0) {}
+  // The stamps come zeroed from calloc: for a large mesh that is fresh pages
+  // from the system, zero until first touched, so a thread's mailbox costs
+  // nothing where its traversal never looks (the leaf blocks' test does
+  // not), rather than a pass over four bytes per triangle per thread.
+  explicit Mailbox(std::size_t triangles = 0)
+      : stamps_(static_cast<std::uint32_t*>(std::calloc(triangles, sizeof(std::uint32_t)))), size_(triangles) {
+    if (triangles > 0 && !stamps_) throw std::bad_alloc();
+  }
 
   // Starts a new ray: every triangle counts as unseen again.
   void nextRay() {
     if (++ray_ == 0) {  // the stamp wrapped around after 2^32 rays
-      std::fill(stamps_.begin(), stamps_.end(), 0u);
+      if (size_ > 0) std::memset(stamps_.get(), 0, size_ * sizeof(std::uint32_t));
       ray_ = 1;
     }
   }
 
   // True the first time the current ray meets the triangle.
   bool firstVisit(std::uint32_t triangle) {
-    if (stamps_[triangle] == ray_) return false;
-    stamps_[triangle] = ray_;
+    if (stamps_.get()[triangle] == ray_) return false;
+    stamps_.get()[triangle] = ray_;
     return true;
   }
 
 private:
-  std::vector<std::uint32_t> stamps_;
+  struct Free {
+    void operator()(std::uint32_t* p) const { std::free(p); }
+  };
+  std::unique_ptr<std::uint32_t, Free> stamps_;
+  std::size_t size_;
   std::uint32_t ray_ = 0;
 };
 
