@@ -126,15 +126,17 @@ private:
     const Lanes slack = Lanes::broadcast(kSlabSlack);
     const Lanes relative = Lanes::broadcast(4 * std::numeric_limits<float>::epsilon());
     const Lanes sign_bit = Lanes::broadcast(-0.0f);
+    const KdNode* const nodes = tree_.nodes.data();
+    const TriangleRun* const inner_lists = tree_.inner_lists.empty() ? nullptr : tree_.inner_lists.data();
     while (true) {
       // Lanes still looking here: a non-empty interval not beyond their hit.
       Lanes live = lessEqual(t_enter, t_exit) & lessEqual(t_enter, t_best * slack);
       bool descend = live.mask() != 0;
-      while (descend && !tree_.nodes[node].isLeaf()) {
-        const KdNode& n = tree_.nodes[node];
+      while (descend && !nodes[node].isLeaf()) {
+        const KdNode& n = nodes[node];
         const int axis = n.axis();
-        if (!tree_.inner_lists.empty() && tree_.inner_lists[node].count > 0)
-          testTriangles<AnyHit>(tree_.inner_lists[node], false, ray, live, t_best, found, hits);
+        if (inner_lists && inner_lists[node].count > 0)
+          testTriangles<AnyHit>(inner_lists[node], false, ray, live, t_best, found, hits);
         const Lanes t_split = (Lanes::broadcast(n.split) - origin[axis]) * inverse[axis];
         const Lanes margin = andNot(sign_bit, t_split) * relative;
         const Lanes first_exit = min(t_exit, t_split + margin);
@@ -142,8 +144,8 @@ private:
         const std::uint32_t below = node + 1, above = n.aboveChild();
         const std::uint32_t first = positive[axis] ? below : above, second = positive[axis] ? above : below;
         // Empty leaves are neither visited nor pushed.
-        const bool in_first = !tree_.isEmptyLeaf(first) && (live & lessEqual(t_enter, first_exit)).mask() != 0;
-        const bool in_second = !tree_.isEmptyLeaf(second) && (live & lessEqual(second_enter, t_exit)).mask() != 0;
+        const bool in_first = !nodes[first].isEmptyLeaf() && (live & lessEqual(t_enter, first_exit)).mask() != 0;
+        const bool in_second = !nodes[second].isEmptyLeaf() && (live & lessEqual(second_enter, t_exit)).mask() != 0;
         if (in_first && in_second) {
           stack_[stack_size++] = {second_enter, t_exit, second};
           node = first;

@@ -33,6 +33,8 @@ struct KdNode {
   KdNode() : first(0) {}
 
   bool isLeaf() const { return (bits & 3u) == kLeafTag; }
+  // A leaf without triangles: the SAH makes them to cut off empty space.
+  bool isEmptyLeaf() const { return bits == kLeafTag; }
   int axis() const { return static_cast<int>(bits & 3u); }
   std::uint32_t aboveChild() const { return bits >> 2; }
   TriangleRun leafTriangles() const { return {first, bits >> 2}; }
@@ -69,8 +71,7 @@ struct KdTree {
   std::size_t references = 0;  // triangles in leaves and inner lists, counted with repeats
   double build_seconds = 0;
 
-  // A leaf without triangles: the SAH makes them to cut off empty space.
-  bool isEmptyLeaf(std::uint32_t index) const { return nodes[index].bits == KdNode::kLeafTag; }
+  bool isEmptyLeaf(std::uint32_t index) const { return nodes[index].isEmptyLeaf(); }
 
   // The node's own triangles: a leaf's, or an inner node's straddlers.
   TriangleRun ownTriangles(std::uint32_t index) const {
