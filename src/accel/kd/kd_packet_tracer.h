@@ -162,7 +162,7 @@ private:
         live = live & lessEqual(t_enter, t_exit) & lessEqual(t_enter, t_best * slack);
         descend = descend && live.mask() != 0;
       }
-      if (descend) testTriangles<AnyHit>(tree_.nodes[node].leafTriangles(), true, ray, live, t_best, found, hits);
+      if (descend) testLeaf<AnyHit>(tree_.nodes[node].leafTriangles(), rays, ray, live, t_best, found, hits);
       // The next waiting node with a lane that can still find a nearer hit
       // (an occluded lane's best is -infinity: it waits for nothing).
       while (true) {
@@ -182,6 +182,71 @@ private:
     for (int i = 0; i < kWidth; ++i)
       if (active[i]) return i;
     return 0;
+  }
+
+  // A leaf's triangles on the live lanes. With Möller-Trumbore's test and
+  // leaf blocks, where fewer rays are live than the leaf has triangles to
+  // test (deep in a large tree, where the packet's rays have parted), each
+  // live ray tests the blocks as a single ray does; otherwise the packet
+  // tests one triangle after another. Either way a ray's answer is the
+  // single ray's, bit for bit.
+  template <bool AnyHit>
+  void testLeaf(TriangleRun run, const std::array<Ray, kWidth>& rays, const RayPacket<Lanes>& ray, Lanes& live,
+                Lanes& t_best, std::array<bool, kWidth>& found, std::array<Hit, kWidth>& hits) {
+    if constexpr (std::is_same_v<Test, MollerTrumboreTest>) {
+      const unsigned width = tree_.options.leaf_block_width;
+      const auto live_rays = static_cast<unsigned>(__builtin_popcount(live.mask()));
+      if (width > 0 && live_rays * ((run.count + width - 1) / width) < run.count) {
+        if (width == 8) return testBlocksPerRay<Lanes8, AnyHit>(run, rays, live, t_best, found, hits);
+        return testBlocksPerRay<Lanes4, AnyHit>(run, rays, live, t_best, found, hits);
+      }
+    }
+    testTriangles<AnyHit>(run, true, ray, live, t_best, found, hits);
+  }
+
+  // Each live ray against the run's blocks, the hits of a block taken in
+  // lane order (KdAccelerator::testBlocks).
+  template <typename BlockLanes, bool AnyHit>
+  void testBlocksPerRay(TriangleRun run, const std::array<Ray, kWidth>& rays, Lanes& live, Lanes& t_best,
+                        std::array<bool, kWidth>& found, std::array<Hit, kWidth>& hits) {
+    constexpr std::uint32_t kBlock = BlockLanes::kWidth;
+    const auto& blocks = tree_.leafBlocks(BlockLanes());
+    const std::uint32_t end = run.first + run.count;
+    const int live_mask = live.mask();
+    alignas(32) float bests[kWidth];
+    t_best.store(bests);
+    int done = 0;  // any-hit lanes answered
+    for (int i = 0; i < kWidth; ++i) {
+      if (!(live_mask >> i & 1)) continue;
+      const MollerTrumboreTest::Prepared prepared = MollerTrumboreTest::prepare(rays[i]);
+      for (std::uint32_t first = run.first; first < end && !(done >> i & 1); first += kBlock) {
+        BlockLanes t, u, v;
+        const int mask = blocks[first / kBlock].intersect(prepared.lanes(BlockLanes()), bests[i], t, u, v);
+        if (mask == 0) continue;
+        if (AnyHit) {
+          found[i] = true;
+          bests[i] = -std::numeric_limits<float>::infinity();
+          done |= 1 << i;
+          continue;
+        }
+        alignas(32) float ts[kBlock], us[kBlock], vs[kBlock];
+        t.store(ts);
+        u.store(us);
+        v.store(vs);
+        for (std::uint32_t lane = 0; lane < kBlock; ++lane) {
+          if (!(mask >> lane & 1)) continue;
+          const std::uint32_t triangle = tree_.triangle_indices[first + lane];
+          if (!(ts[lane] <= bests[i]) || !replacesNearest(found[i], ts[lane], bests[i], triangle, hits[i].triangle))
+            continue;
+          hits[i] = MollerTrumboreTest::hitFrom(ts[lane], us[lane], vs[lane]);
+          hits[i].triangle = triangle;
+          bests[i] = ts[lane];
+          found[i] = true;
+        }
+      }
+    }
+    t_best = Lanes::load(bests);
+    if (AnyHit) live = andNot(lessEqual(t_best, Lanes::broadcast(-std::numeric_limits<float>::infinity())), live);
   }
 
   // Tests the run's triangles on the live lanes, keeping each lane's
