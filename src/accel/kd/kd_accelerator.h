@@ -188,15 +188,17 @@ private:
     const Vec3& d = ray.direction;
     const Vec3 inverse_direction = Tight ? Vec3() : Vec3(1 / d.x, 1 / d.y, 1 / d.z);
     if (!tree_.boxes[0].intersect(ray, search.t_max, current.t_enter, current.t_exit)) return;
+    TraversalEntry* const stack = context.stack.data();
+    const KdNode* const nodes = tree_.nodes.data();
     std::size_t stack_size = 0;
     while (true) {
       // Down to a leaf, pushing the far children the ray also crosses.
       bool reached_leaf = true;
-      while (!tree_.nodes[current.node].isLeaf()) {
-        const KdNode& node = tree_.nodes[current.node];
+      while (!nodes[current.node].isLeaf()) {
+        const KdNode& node = nodes[current.node];
         // The above child lies far away in memory: fetch it while the
         // split is weighed.
-        __builtin_prefetch(&tree_.nodes[node.aboveChild()]);
+        __builtin_prefetch(&nodes[node.aboveChild()]);
         context.counter.step();
         if constexpr (InnerLists) {
           const TriangleRun run = tree_.inner_lists[current.node];
@@ -207,14 +209,14 @@ private:
                          : chooseBySplit(node, current, ray, inverse_direction, far);
         // Empty leaves, which the SAH makes to cut off empty space, are
         // neither visited nor pushed.
-        if (next == 2 && tree_.isEmptyLeaf(far.node)) next = 1;
-        if (next >= 1 && tree_.isEmptyLeaf(current.node)) {
+        if (next == 2 && nodes[far.node].isEmptyLeaf()) next = 1;
+        if (next >= 1 && nodes[current.node].isEmptyLeaf()) {
           // On to the far child, unless it begins beyond the nearest hit.
           const bool far_waits = next == 2 && !(far.t_enter > search.t_max * kSlabSlack);
           if (far_waits) current = far;
           next = far_waits ? 1 : 0;
         }
-        if (next == 2) context.stack[stack_size++] = far;
+        if (next == 2) stack[stack_size++] = far;
         if (next == 0) {
           reached_leaf = false;
           break;
@@ -222,7 +224,7 @@ private:
       }
       if (reached_leaf) {
         context.counter.leaf();
-        const TriangleRun run = tree_.nodes[current.node].leafTriangles();
+        const TriangleRun run = nodes[current.node].leafTriangles();
         if (run.count > 0 && testLeaf<Test, AnyHit>(run, search, nearest, context)) return;
       }
       // The next waiting node that can still hold a nearer hit. Nodes on
@@ -231,7 +233,7 @@ private:
       // is checked rather than the first too far ending the search.
       do {
         if (stack_size == 0) return;
-        current = context.stack[--stack_size];
+        current = stack[--stack_size];
       } while (current.t_enter > search.t_max * kSlabSlack);
     }
   }
