@@ -32,13 +32,15 @@
 namespace kdtrace {
 namespace {
 
-// fast without its refinement beyond the greedy SAH, and with a larger
-// bonus for cutting off empty space, with leaves as blocks of eight: twice
-// fast's tests on the course scene, but the quickest trace measured
-// (fast's deeper tree costs some 15 to 30 % more trace time; blocks of
-// four save another 20 %, of eight 10 % more), and a smaller tree, built
-// sooner. (An empty bonus of 0.4 or more leaves the dragon's tree too
-// shallow.)
+// fast without its refinement beyond the greedy SAH, with a larger bonus
+// for cutting off empty space, leaves as blocks of eight, and a test of a
+// block costed as one traversal step: far more tests than fast's on the
+// course scene, but the quickest trace measured (fast's deeper tree costs
+// some 15 to 30 % more trace time; blocks of four save another 20 %, of
+// eight 10 % more; with a block costed at one step rather than fast's 20
+// the trees are half the size and trace 10 to 15 % faster on the large
+// scenes), and a smaller tree, built sooner. (An empty bonus of 0.4 or
+// more leaves the dragon's tree too shallow.)
 AcceleratorArguments quickestTrace() {
   AcceleratorArguments a;
   a.accel = "fast";
@@ -46,6 +48,7 @@ AcceleratorArguments quickestTrace() {
   a.extra_depth = 0;
   a.empty_bonus = 0.3f;
   a.leaf_block_width = 8;
+  a.intersection_cost = 1;
   return a;
 }
 
@@ -302,7 +305,7 @@ void addBenchCommand(CLI::App& app) {
   CLI::App* command = app.add_subcommand(
       "bench",
       "Trace the same images through a kdtrace tree (default: fast with --termination-factor 1 --extra-depth 0 "
-      "--empty-bonus 0.3 --leaf-blocks 8, the quickest trace measured) and through Embree, and compare");
+      "--empty-bonus 0.3 --leaf-blocks 8 --intersection-cost 1, the quickest trace measured) and through Embree, and compare");
   command->add_option("--scenes", a->scenes, "teapot, teapot-100k, teapot-1.6m, dragon, or OBJ/PLY files")
       ->capture_default_str();
   command->add_option("--dragon", a->dragon, "the Stanford dragon (scripts/bench fetches it)")->capture_default_str();

@@ -150,12 +150,14 @@ TEST_F(KdtraceCommand, BenchReportsEverySystemsFigures) {
   EXPECT_EQ(engine_rows, 6);  // single rays, 4- and 8-wide packets, 1 and 2 threads
   EXPECT_NE(result.out.find("teapot: 6320 triangles"), std::string::npos) << result.out;
   // By default fast without its refinement beyond the greedy SAH, with a
-  // larger empty bonus and leaf blocks of eight, tested by Möller-Trumbore.
+  // larger empty bonus and leaf blocks of eight, a block's test costed as
+  // a step, tested by Möller-Trumbore.
   EXPECT_EQ(bench["accelerator"]["name"], "fast");
   EXPECT_FLOAT_EQ(bench["accelerator"]["termination_factor"].get<float>(), 1.0f);
   EXPECT_EQ(bench["accelerator"]["extra_depth"], 0);
   EXPECT_FLOAT_EQ(bench["accelerator"]["empty_bonus"].get<float>(), 0.3f);
   EXPECT_EQ(bench["accelerator"]["leaf_block_width"], 8);
+  EXPECT_FLOAT_EQ(bench["accelerator"]["intersection_cost"].get<float>(), 1.0f);
   EXPECT_EQ(bench["test"], "moller-trumbore");
 }
 
