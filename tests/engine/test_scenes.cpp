@@ -36,6 +36,7 @@ std::vector<KdTreeOptions> allKdVariants() {
   quickest.extra_depth = 0;
   quickest.empty_bonus = 0.3f;
   quickest.leaf_block_width = 8;
+  quickest.intersection_cost = 1;  // leaves of several blocks
   variants.push_back(quickest);
   KdTreeOptions classic = classicOptions();
   classic.traversal = Traversal::ordered;
