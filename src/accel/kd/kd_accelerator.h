@@ -12,6 +12,7 @@
 // triangle with the highest index wins, as in brute force's loop.
 
 #include "accel/kd/kd_tree.h"
+#include "accel/kd/leaf_block_test.h"
 #include "accel/query_context.h"
 #include "accel/triangle_soup.h"
 #include "geometry/moller_trumbore_test.h"
@@ -104,46 +105,14 @@ private:
     return testTriangles<Test, AnyHit>(run, search, nearest, context);
   }
 
-  // One SIMD test per block. The hits of a block are then taken in lane
-  // order, as the triangles would be one by one: a lane whose hit lies
-  // beyond one found before it in the block is passed over. A repeated
-  // triangle (straddlers lie in several leaves) is tested again rather
-  // than looked up in the mailbox: a test of a block costs less.
+  // A block at a time (leaf_block_test.h). A repeated triangle (straddlers
+  // lie in several leaves) is tested again rather than looked up in the
+  // mailbox: a test of a block costs less.
   template <typename Lanes, bool AnyHit, bool Counting>
   bool testBlocks(TriangleRun run, Search<MollerTrumboreTest>& search, Hit& nearest,
                   QueryContext<Counting>& context) const {
-    constexpr std::uint32_t kWidth = Lanes::kWidth;
-    const std::uint32_t end = run.first + run.count;
-    const auto& blocks = tree_.leafBlocks(Lanes());
-    for (std::uint32_t first = run.first; first < end; first += kWidth) {
-      const TriangleBlock<Lanes>& block = blocks[first / kWidth];
-      context.counter.tests(std::min(kWidth, end - first));
-      Lanes t, u, v;
-      const int mask = block.intersect(search.prepared.lanes(Lanes()), search.t_max, t, u, v);
-      if (mask == 0) continue;
-      if (AnyHit) {
-        context.counter.found();
-        search.found = true;
-        return true;
-      }
-      alignas(32) float ts[kWidth], us[kWidth], vs[kWidth];
-      t.store(ts);
-      u.store(us);
-      v.store(vs);
-      for (std::uint32_t lane = 0; lane < kWidth; ++lane) {
-        if (!(mask >> lane & 1)) continue;
-        context.counter.found();
-        const std::uint32_t triangle = tree_.triangle_indices[first + lane];
-        if (!(ts[lane] <= search.t_max) ||
-            !replacesNearest(search.found, ts[lane], search.t_max, triangle, nearest.triangle))
-          continue;
-        nearest = MollerTrumboreTest::hitFrom(ts[lane], us[lane], vs[lane]);
-        nearest.triangle = triangle;
-        search.t_max = ts[lane];
-        search.found = true;
-      }
-    }
-    return false;
+    return testLeafBlocks<Lanes, AnyHit>(tree_, run, search.prepared, search.t_max, search.found, nearest,
+                                         context.counter);
   }
 
   // The assignment's search. Box tests ignore the nearest hit so far, as the

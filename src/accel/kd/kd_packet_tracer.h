@@ -204,46 +204,18 @@ private:
     testTriangles<AnyHit>(run, true, ray, live, t_best, found, hits);
   }
 
-  // Each live ray against the run's blocks, the hits of a block taken in
-  // lane order (KdAccelerator::testBlocks).
+  // Each live ray against the run's blocks, as a single ray tests them.
   template <typename BlockLanes, bool AnyHit>
   void testBlocksPerRay(TriangleRun run, const std::array<Ray, kWidth>& rays, Lanes& live, Lanes& t_best,
                         std::array<bool, kWidth>& found, std::array<Hit, kWidth>& hits) {
-    constexpr std::uint32_t kBlock = BlockLanes::kWidth;
-    const auto& blocks = tree_.leafBlocks(BlockLanes());
-    const std::uint32_t end = run.first + run.count;
     const int live_mask = live.mask();
     alignas(32) float bests[kWidth];
     t_best.store(bests);
-    int done = 0;  // any-hit lanes answered
     for (int i = 0; i < kWidth; ++i) {
       if (!(live_mask >> i & 1)) continue;
-      const MollerTrumboreTest::Prepared prepared = MollerTrumboreTest::prepare(rays[i]);
-      for (std::uint32_t first = run.first; first < end && !(done >> i & 1); first += kBlock) {
-        BlockLanes t, u, v;
-        const int mask = blocks[first / kBlock].intersect(prepared.lanes(BlockLanes()), bests[i], t, u, v);
-        if (mask == 0) continue;
-        if (AnyHit) {
-          found[i] = true;
-          bests[i] = -std::numeric_limits<float>::infinity();
-          done |= 1 << i;
-          continue;
-        }
-        alignas(32) float ts[kBlock], us[kBlock], vs[kBlock];
-        t.store(ts);
-        u.store(us);
-        v.store(vs);
-        for (std::uint32_t lane = 0; lane < kBlock; ++lane) {
-          if (!(mask >> lane & 1)) continue;
-          const std::uint32_t triangle = tree_.triangle_indices[first + lane];
-          if (!(ts[lane] <= bests[i]) || !replacesNearest(found[i], ts[lane], bests[i], triangle, hits[i].triangle))
-            continue;
-          hits[i] = MollerTrumboreTest::hitFrom(ts[lane], us[lane], vs[lane]);
-          hits[i].triangle = triangle;
-          bests[i] = ts[lane];
-          found[i] = true;
-        }
-      }
+      if (testLeafBlocks<BlockLanes, AnyHit>(tree_, run, MollerTrumboreTest::prepare(rays[i]), bests[i], found[i],
+                                             hits[i], context_.counter))
+        bests[i] = -std::numeric_limits<float>::infinity();  // done: no node can hold a nearer hit
     }
     t_best = Lanes::load(bests);
     if (AnyHit) live = andNot(lessEqual(t_best, Lanes::broadcast(-std::numeric_limits<float>::infinity())), live);

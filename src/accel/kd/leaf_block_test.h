@@ -1,0 +1,54 @@
+#pragma once
+// A ray against a leaf's blocks (KdTreeOptions::leaf_block_width): one SIMD
+// Möller-Trumbore test per block, the hits of a block then taken in lane
+// order, as the triangles would be one by one, so that the answer is the
+// one-by-one test's, bit for bit: a lane whose hit lies beyond one found
+// before it in the block is passed over. Single rays and the packets'
+// parted rays both test leaves so.
+
+#include "accel/kd/kd_tree.h"
+#include "geometry/moller_trumbore_test.h"
+
+#include <algorithm>
+
+namespace kdtrace {
+
+// The run's triangles (a leaf's: beginning a block) against the ray with
+// its nearest hit so far (found, nearest, t_max, which it updates). True
+// for an any-hit query once a triangle is hit. counter takes tests(n) and
+// found() (Counter<Enabled>).
+template <typename Lanes, bool AnyHit, typename Counter>
+bool testLeafBlocks(const KdTree& tree, TriangleRun run, const MollerTrumboreTest::Prepared& ray, float& t_max,
+                    bool& found, Hit& nearest, Counter& counter) {
+  constexpr std::uint32_t kWidth = Lanes::kWidth;
+  const auto& blocks = tree.leafBlocks(Lanes());
+  const std::uint32_t end = run.first + run.count;
+  for (std::uint32_t first = run.first; first < end; first += kWidth) {
+    counter.tests(std::min(kWidth, end - first));
+    Lanes t, u, v;
+    const int mask = blocks[first / kWidth].intersect(ray.lanes(Lanes()), t_max, t, u, v);
+    if (mask == 0) continue;
+    if (AnyHit) {
+      counter.found();
+      found = true;
+      return true;
+    }
+    alignas(32) float ts[kWidth], us[kWidth], vs[kWidth];
+    t.store(ts);
+    u.store(us);
+    v.store(vs);
+    for (std::uint32_t lane = 0; lane < kWidth; ++lane) {
+      if (!(mask >> lane & 1)) continue;
+      counter.found();
+      const std::uint32_t triangle = tree.triangle_indices[first + lane];
+      if (!(ts[lane] <= t_max) || !replacesNearest(found, ts[lane], t_max, triangle, nearest.triangle)) continue;
+      nearest = MollerTrumboreTest::hitFrom(ts[lane], us[lane], vs[lane]);
+      nearest.triangle = triangle;
+      t_max = ts[lane];
+      found = true;
+    }
+  }
+  return false;
+}
+
+}  // namespace kdtrace
