@@ -146,7 +146,7 @@ void addRenderCommand(CLI::App& app) {
                       "default: course for the built-in teapot, auto otherwise")
       ->check(CLI::IsMember({"course", "auto"}));
   command->add_option("--test", a->test, "ray/triangle test: plain, optimized (the course's), watertight or moller-trumbore "
-                      "(the one the leaves' blocks of four use)")
+                      "(the one the leaf blocks use)")
       ->check(CLI::IsMember({"plain", "optimized", "watertight", "moller-trumbore"}))
       ->capture_default_str();
   addAcceleratorOptions(*command, a->accelerator);

@@ -4,9 +4,9 @@
 // coordinates and t by Cramer's rule from the triangle's two edges at its
 // first corner, with one division and no square root. With the edges
 // computed once and stored (triangle_block.h) a test costs a few dozen
-// multiplications; the engine's leaves test four triangles at once that
-// way. The arithmetic is written out once, for one lane or several, so
-// that both give bit for bit the same answers.
+// multiplications; the engine's leaves test four or eight triangles at
+// once that way. The arithmetic is written out once, for one lane or
+// several, so that both give bit for bit the same answers.
 
 #include "geometry/lane_vector.h"
 #include "geometry/ray.h"
