@@ -69,27 +69,19 @@ inline Mask1 lessEqual(Lanes1 a, Lanes1 b) { return {a.v <= b.v}; }
 // The test in the engine's Test interface (triangle_tests.h): the edges
 // from the corners, u and v turned into the weights of a and b.
 struct MollerTrumboreTest {
-  // The ray, and broadcast to the eight lanes of a block (the first four
-  // of which serve a block of four).
+  // Nothing to prepare but the ray: broadcast to a block's lanes where a
+  // block is tested, a load per component, as cheap as loading lanes
+  // broadcast beforehand, and free for the rays that meet no block.
   struct Prepared {
     Ray ray;
-    moller_trumbore::RayLanes<Lanes8> eight;
 
-    const moller_trumbore::RayLanes<Lanes8>& lanes(Lanes8) const { return eight; }
-    moller_trumbore::RayLanes<Lanes4> lanes(Lanes4) const {
-      const auto low = [](const LaneVector<Lanes8>& v) {
-        return LaneVector<Lanes4>{v.x.low(), v.y.low(), v.z.low()};
-      };
-      return {low(eight.origin), low(eight.direction)};
+    template <typename Lanes>
+    moller_trumbore::RayLanes<Lanes> lanes(Lanes) const {
+      return {broadcast<Lanes>(ray.origin), broadcast<Lanes>(ray.direction)};
     }
   };
 
-  static Prepared prepare(const Ray& ray) {
-    const Vec3 &o = ray.origin, &d = ray.direction;
-    return {ray,
-            {{Lanes8::broadcast(o.x), Lanes8::broadcast(o.y), Lanes8::broadcast(o.z)},
-             {Lanes8::broadcast(d.x), Lanes8::broadcast(d.y), Lanes8::broadcast(d.z)}}};
-  }
+  static Prepared prepare(const Ray& ray) { return {ray}; }
 
   static bool intersect(const Prepared& ray, const Vec3& a, const Vec3& b, const Vec3& c, float t_max, Hit& hit) {
     using V = LaneVector<Lanes1>;

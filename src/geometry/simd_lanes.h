@@ -44,7 +44,6 @@ struct Lanes8 {
   static Lanes8 load(const float* p) { return {_mm256_load_ps(p)}; }
   void store(float* p) const { _mm256_store_ps(p, v); }
   int mask() const { return _mm256_movemask_ps(v); }
-  Lanes4 low() const { return {_mm256_castps256_ps128(v)}; }  // the first four lanes
 
   friend Lanes8 operator+(Lanes8 a, Lanes8 b) { return {_mm256_add_ps(a.v, b.v)}; }
   friend Lanes8 operator-(Lanes8 a, Lanes8 b) { return {_mm256_sub_ps(a.v, b.v)}; }
