@@ -102,6 +102,14 @@ const Measurement* comparator(const std::vector<Measurement>& all, const Measure
   return nullptr;
 }
 
+// Calls f with the engine's test that --test names: f(MollerTrumboreTest{})
+// or f(OptimizedTest{}), the two the packet tracer has.
+template <typename F>
+void withEngineTest(const std::string& test, F f) {
+  if (test == "optimized") f(OptimizedTest{});
+  else f(MollerTrumboreTest{});
+}
+
 // The engine's three ways of tracing the image with the test: single rays,
 // packets of four and of eight.
 template <typename Test>
@@ -140,8 +148,9 @@ nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments&
     options.build_threads = static_cast<unsigned>(t);
     engines.push_back(std::make_unique<KdAccelerator>(soup, buildKdTree(soup, options)));
     const KdAccelerator& engine = *engines.back();
-    if (a.test == "optimized") addEngineMeasurements<OptimizedTest>(engine, camera, lighting, size, t, measurements);
-    else addEngineMeasurements<MollerTrumboreTest>(engine, camera, lighting, size, t, measurements);
+    withEngineTest(a.test, [&](auto test) {
+      addEngineMeasurements<decltype(test)>(engine, camera, lighting, size, t, measurements);
+    });
   }
   const KdTree& tree = engines.front()->tree();
 #ifdef KDTRACE_HAVE_EMBREE
@@ -254,8 +263,7 @@ void scalingStudy(const BenchArguments& a) {
     KdTreeOptions engine_options = a.choice.kd;
     engine_options.build_threads = 1;
     const KdAccelerator tree(soup, buildKdTree(soup, engine_options));
-    if (a.test == "optimized") engine("kdtrace", tree, tree.tree().build_seconds, a.runs, OptimizedTest{});
-    else engine("kdtrace", tree, tree.tree().build_seconds, a.runs, MollerTrumboreTest{});
+    withEngineTest(a.test, [&](auto test) { engine("kdtrace", tree, tree.tree().build_seconds, a.runs, test); });
 #ifdef KDTRACE_HAVE_EMBREE
     const EmbreeScene embree(mesh, 1);
     ImageCounts counts;

@@ -95,24 +95,23 @@ private:
   }
 
   // A leaf's triangles: by blocks where the tree has them and the test is
-  // theirs, otherwise one by one.
+  // theirs (leaf_block_test.h), otherwise one by one. A repeated triangle
+  // (straddlers lie in several leaves) is tested again rather than looked
+  // up in the mailbox: a test of a block costs less.
   template <typename Test, bool AnyHit, bool Counting>
   bool testLeaf(TriangleRun run, Search<Test>& search, Hit& nearest, QueryContext<Counting>& context) const {
+    const auto one_by_one = [&] { return testTriangles<Test, AnyHit>(run, search, nearest, context); };
     if constexpr (std::is_same_v<Test, MollerTrumboreTest>) {
-      if (tree_.options.leaf_block_width == 8) return testBlocks<Lanes8, AnyHit>(run, search, nearest, context);
-      if (tree_.options.leaf_block_width == 4) return testBlocks<Lanes4, AnyHit>(run, search, nearest, context);
+      return withLeafBlockLanes(
+          tree_,
+          [&](auto lanes) {
+            return testLeafBlocks<decltype(lanes), AnyHit>(tree_, run, search.prepared, search.t_max, search.found,
+                                                           nearest, context.counter);
+          },
+          one_by_one);
+    } else {
+      return one_by_one();
     }
-    return testTriangles<Test, AnyHit>(run, search, nearest, context);
-  }
-
-  // A block at a time (leaf_block_test.h). A repeated triangle (straddlers
-  // lie in several leaves) is tested again rather than looked up in the
-  // mailbox: a test of a block costs less.
-  template <typename Lanes, bool AnyHit, bool Counting>
-  bool testBlocks(TriangleRun run, Search<MollerTrumboreTest>& search, Hit& nearest,
-                  QueryContext<Counting>& context) const {
-    return testLeafBlocks<Lanes, AnyHit>(tree_, run, search.prepared, search.t_max, search.found, nearest,
-                                         context.counter);
   }
 
   // The assignment's search. Box tests ignore the nearest hit so far, as the

@@ -40,8 +40,8 @@ struct KdTreeOptions {
   // decides by cost, but never splits fewer than this).
   unsigned leaf_size = 16;
   // 0: 8 + 1.3 log2(N), as pbrt (N / w with leaf blocks of width w), plus
-  // extra_depth. The middle split with
-  // straddle=node needs no limit: rounding ends every chain of halvings.
+  // extra_depth. The middle split with straddle=node needs no limit:
+  // rounding ends every chain of halvings.
   unsigned max_depth = 0;
   unsigned extra_depth = 0;
   // The SAH's costs: one traversal step, one intersection test, and the

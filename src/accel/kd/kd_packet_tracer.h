@@ -10,6 +10,7 @@
 // changes no answer (its t is the same, and ties keep the highest index).
 
 #include "accel/kd/kd_accelerator.h"
+#include "accel/kd/leaf_block_test.h"
 #include "geometry/course_tests.h"
 #include "geometry/moller_trumbore_test.h"
 #include "geometry/optimized_test_packet.h"
@@ -136,7 +137,7 @@ private:
         const KdNode& n = nodes[node];
         const int axis = n.axis();
         if (inner_lists && inner_lists[node].count > 0)
-          testTriangles<AnyHit>(inner_lists[node], false, ray, live, t_best, found, hits);
+          testTriangles<AnyHit>(inner_lists[node], fromCorners(ray), live, t_best, found, hits);
         const Lanes t_split = (Lanes::broadcast(n.split) - origin[axis]) * inverse[axis];
         const Lanes margin = andNot(sign_bit, t_split) * relative;
         const Lanes first_exit = min(t_exit, t_split + margin);
@@ -188,20 +189,27 @@ private:
   // leaf blocks, where fewer rays are live than the leaf has triangles to
   // test (deep in a large tree, where the packet's rays have parted), each
   // live ray tests the blocks as a single ray does; otherwise the packet
-  // tests one triangle after another. Either way a ray's answer is the
-  // single ray's, bit for bit.
+  // tests one triangle after another, its corner and edges read from the
+  // blocks. Either way a ray's answer is the single ray's, bit for bit.
   template <bool AnyHit>
   void testLeaf(TriangleRun run, const std::array<Ray, kWidth>& rays, const RayPacket<Lanes>& ray, Lanes& live,
                 Lanes& t_best, std::array<bool, kWidth>& found, std::array<Hit, kWidth>& hits) {
+    const auto from_corners = [&] { testTriangles<AnyHit>(run, fromCorners(ray), live, t_best, found, hits); };
     if constexpr (std::is_same_v<Test, MollerTrumboreTest>) {
-      const unsigned width = tree_.options.leaf_block_width;
-      const auto live_rays = static_cast<unsigned>(__builtin_popcount(live.mask()));
-      if (width > 0 && live_rays * ((run.count + width - 1) / width) < run.count) {
-        if (width == 8) return testBlocksPerRay<Lanes8, AnyHit>(run, rays, live, t_best, found, hits);
-        return testBlocksPerRay<Lanes4, AnyHit>(run, rays, live, t_best, found, hits);
-      }
+      withLeafBlockLanes(
+          tree_,
+          [&](auto block_lanes) {
+            using BlockLanes = decltype(block_lanes);
+            const std::uint32_t blocks = (run.count + BlockLanes::kWidth - 1) / BlockLanes::kWidth;
+            if (static_cast<std::uint32_t>(__builtin_popcount(live.mask())) * blocks < run.count)
+              testBlocksPerRay<BlockLanes, AnyHit>(run, rays, live, t_best, found, hits);
+            else
+              testTriangles<AnyHit>(run, fromBlocks<BlockLanes>(ray), live, t_best, found, hits);
+          },
+          from_corners);
+    } else {
+      from_corners();
     }
-    testTriangles<AnyHit>(run, true, ray, live, t_best, found, hits);
   }
 
   // Each live ray against the run's blocks, as a single ray tests them.
@@ -222,15 +230,16 @@ private:
   }
 
   // Tests the run's triangles on the live lanes, keeping each lane's
-  // nearest hit (any-hit: marking occluded lanes done). A leaf's run lies
-  // in the leaf blocks, if the tree has them; an inner list's does not.
-  template <bool AnyHit>
-  void testTriangles(TriangleRun run, bool leaf, const RayPacket<Lanes>& ray, Lanes& live, Lanes& t_best,
-                     std::array<bool, kWidth>& found, std::array<Hit, kWidth>& hits) {
+  // nearest hit (any-hit: marking occluded lanes done). intersect(k,
+  // triangle, t_max, t, u, v) tests the triangle at position k of the
+  // triangle indices.
+  template <bool AnyHit, typename Intersect>
+  void testTriangles(TriangleRun run, Intersect intersect, Lanes& live, Lanes& t_best, std::array<bool, kWidth>& found,
+                     std::array<Hit, kWidth>& hits) {
     for (std::uint32_t k = run.first; k < run.first + run.count; ++k) {
       const std::uint32_t triangle = tree_.triangle_indices[k];
       Lanes t, u, v;
-      const Lanes hit = live & intersect(ray, leaf, k, triangle, t_best, t, u, v);
+      const Lanes hit = live & intersect(k, triangle, t_best, t, u, v);
       const int mask = hit.mask();
       if (mask == 0) continue;
       alignas(32) float ts[kWidth], us[kWidth], vs[kWidth], bests[kWidth];
@@ -255,27 +264,28 @@ private:
     }
   }
 
-  // The test of the triangle at position k of the triangle indices: for a
-  // leaf's, from the leaf blocks' corner and edges where there are some, so
-  // that a leaf reads one contiguous block.
-  Lanes intersect(const RayPacket<Lanes>& ray, bool leaf, std::uint32_t k, std::uint32_t triangle, Lanes t_max,
-                  Lanes& t, Lanes& u, Lanes& v) const {
-    const auto& c = soup_.corners[triangle];
-    if constexpr (std::is_same_v<Test, MollerTrumboreTest>) {
-      if (leaf && tree_.options.leaf_block_width == 8) return intersectFromBlock(ray, tree_.blocks8, k, t_max, t, u, v);
-      if (leaf && tree_.options.leaf_block_width == 4) return intersectFromBlock(ray, tree_.blocks4, k, t_max, t, u, v);
-      return intersectMollerTrumborePacket(ray, c[0], c[1] - c[0], c[2] - c[0], t_max, t, u, v);
-    } else {
-      return intersectOptimizedPacket(ray, c[0], c[1], c[2], t_max, t, u, v);
-    }
+  // The packet test of a triangle from its corners in the soup.
+  auto fromCorners(const RayPacket<Lanes>& ray) const {
+    return [this, &ray](std::uint32_t, std::uint32_t triangle, Lanes t_max, Lanes& t, Lanes& u, Lanes& v) {
+      const auto& c = soup_.corners[triangle];
+      if constexpr (std::is_same_v<Test, MollerTrumboreTest>)
+        return intersectMollerTrumborePacket(ray, c[0], c[1] - c[0], c[2] - c[0], t_max, t, u, v);
+      else
+        return intersectOptimizedPacket(ray, c[0], c[1], c[2], t_max, t, u, v);
+    };
   }
 
-  template <typename Block>
-  static Lanes intersectFromBlock(const RayPacket<Lanes>& ray, const std::vector<Block>& blocks, std::uint32_t k,
-                                  Lanes t_max, Lanes& t, Lanes& u, Lanes& v) {
-    const Block& block = blocks[k / Block::kWidth];
-    const int lane = static_cast<int>(k % Block::kWidth);
-    return intersectMollerTrumborePacket(ray, block.corner(lane), block.edge1(lane), block.edge2(lane), t_max, t, u, v);
+  // The packet test of a leaf's triangle from its block's corner and
+  // edges, so that a leaf reads its blocks, not the soup.
+  template <typename BlockLanes>
+  auto fromBlocks(const RayPacket<Lanes>& ray) const {
+    return [&blocks = tree_.leafBlocks(BlockLanes()), &ray](std::uint32_t k, std::uint32_t, Lanes t_max, Lanes& t,
+                                                            Lanes& u, Lanes& v) {
+      const TriangleBlock<BlockLanes>& block = blocks[k / BlockLanes::kWidth];
+      const int lane = static_cast<int>(k % BlockLanes::kWidth);
+      return intersectMollerTrumborePacket(ray, block.corner(lane), block.edge1(lane), block.edge2(lane), t_max, t, u,
+                                           v);
+    };
   }
 
   const KdAccelerator& accelerator_;

@@ -71,8 +71,6 @@ struct KdTree {
   std::size_t references = 0;  // triangles in leaves and inner lists, counted with repeats
   double build_seconds = 0;
 
-  bool isEmptyLeaf(std::uint32_t index) const { return nodes[index].isEmptyLeaf(); }
-
   // The node's own triangles: a leaf's, or an inner node's straddlers.
   TriangleRun ownTriangles(std::uint32_t index) const {
     const KdNode& node = nodes[index];

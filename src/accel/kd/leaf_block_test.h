@@ -13,6 +13,17 @@
 
 namespace kdtrace {
 
+// Calls with_blocks(Lanes4{}) or with_blocks(Lanes8{}) for a tree with leaf
+// blocks of that width, without_blocks() for a tree without.
+template <typename WithBlocks, typename WithoutBlocks>
+decltype(auto) withLeafBlockLanes(const KdTree& tree, WithBlocks with_blocks, WithoutBlocks without_blocks) {
+  switch (tree.options.leaf_block_width) {
+    case 4: return with_blocks(Lanes4());
+    case 8: return with_blocks(Lanes8());
+    default: return without_blocks();
+  }
+}
+
 // The run's triangles (a leaf's: beginning a block) against the ray with
 // its nearest hit so far (found, nearest, t_max, which it updates). True
 // for an any-hit query once a triangle is hit. counter takes tests(n) and
