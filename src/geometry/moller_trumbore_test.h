@@ -44,7 +44,7 @@ auto intersect(const RayLanes<Lanes>& ray, const LaneVector<Lanes>& a, const Lan
 }  // namespace moller_trumbore
 
 // One float as a lane type, so that the single-triangle test runs the same
-// template as the four-triangle one.
+// template as the blocks' and the packets'.
 struct Lanes1 {
   float v;
 
@@ -84,13 +84,9 @@ struct MollerTrumboreTest {
   static Prepared prepare(const Ray& ray) { return {ray}; }
 
   static bool intersect(const Prepared& ray, const Vec3& a, const Vec3& b, const Vec3& c, float t_max, Hit& hit) {
-    using V = LaneVector<Lanes1>;
-    const Vec3 e1 = b - a, e2 = c - a;
-    const Vec3 &o = ray.ray.origin, &d = ray.ray.direction;
-    const moller_trumbore::RayLanes<Lanes1> one{{{o.x}, {o.y}, {o.z}}, {{d.x}, {d.y}, {d.z}}};
     Lanes1 t, u, v;
-    if (!moller_trumbore::intersect(one, V{{a.x}, {a.y}, {a.z}}, V{{e1.x}, {e1.y}, {e1.z}},
-                                    V{{e2.x}, {e2.y}, {e2.z}}, Lanes1{t_max}, t, u, v))
+    if (!moller_trumbore::intersect(ray.lanes(Lanes1()), broadcast<Lanes1>(a), broadcast<Lanes1>(b - a),
+                                    broadcast<Lanes1>(c - a), Lanes1{t_max}, t, u, v))
       return false;
     hit = hitFrom(t.v, u.v, v.v);
     return true;
