@@ -22,9 +22,11 @@
 namespace kdtrace {
 namespace {
 
-using EventLists = std::array<std::vector<Event>, 3>;
+using EventLists = std::array<EventList, 3>;
 
-void addEvents(std::uint32_t triangle, const Bounds3& bounds, EventLists& events) {
+// Appends a triangle's events, given its box, to lists of either kind.
+template <typename Lists>
+void addEvents(std::uint32_t triangle, const Bounds3& bounds, Lists& events) {
   for (int axis = 0; axis < 3; ++axis) {
     if (bounds.lo[axis] == bounds.hi[axis]) {
       events[axis].push_back({bounds.lo[axis], triangle, kPlanar});
@@ -76,7 +78,7 @@ public:
     } else {
       tests = p_below * options_.leafTests(below) + p_above * options_.leafTests(above);
     }
-    float bonus = (below == 0 || above == 0) ? 1 - options_.empty_bonus : 1;
+    float bonus = ((below == 0) | (above == 0)) ? 1 - options_.empty_bonus : 1;
     return bonus * (options_.traversal_cost + options_.intersection_cost * tests);
   }
 
@@ -88,6 +90,14 @@ private:
 };
 
 enum Side : std::uint8_t { kBelow, kAbove, kBoth };
+
+// a where the condition holds, else b, computed without a branch. The
+// build's loops decide by how events fall, which a processor cannot
+// predict, and compilers turn many conditional expressions into branches.
+template <typename T>
+T pick(bool condition, T a, T b) {
+  return static_cast<T>(b ^ ((a ^ b) & (T(0) - T(condition))));
+}
 
 // Under a termination factor above 1: splits costlier than a leaf allowed
 // on a path since the last that parted triangles.
@@ -106,10 +116,12 @@ public:
 
   KdTree build() {
     Bounds3 scene_box;
+    const std::vector<KdReference> references = initialReferences(soup_, scene_box);
     EventLists events;
-    for (const KdReference& r : initialReferences(soup_, scene_box)) addEvents(r.triangle, r.bounds, events);
-    for (auto& list : events) std::sort(list.begin(), list.end());
-    buildNode(events, scene_box, Lineage{0, 0, ReferenceShare::whole(soup_.size())}, countOf(events[0]));
+    for (auto& list : events) list = EventList(2 * references.size());
+    for (const KdReference& r : references) addEvents(r.triangle, r.bounds, events);
+    for (auto& list : events) std::sort(list.data(), list.data() + list.size());
+    buildNode(events, scene_box, Lineage{0, 0, ReferenceShare::whole(soup_.size())}, references.size());
     return writer_.finish();
   }
 
@@ -122,19 +134,14 @@ private:
   };
 
   // The node's triangles, each once: those with a start or planar event.
-  static std::vector<KdReference> trianglesOf(const std::vector<Event>& events) {
+  static std::vector<KdReference> trianglesOf(const EventList& events) {
     std::vector<KdReference> triangles;
     for (const Event& e : events)
       if (e.type() != kEnd) triangles.push_back({e.triangle(), Bounds3()});
     return triangles;
   }
 
-  static std::size_t countOf(const std::vector<Event>& events) {
-    return static_cast<std::size_t>(std::count_if(events.begin(), events.end(),
-                                                  [](const Event& e) { return e.type() != kEnd; }));
-  }
-
-  // count: the node's triangles, countOf(events[0]).
+  // count: the node's triangles.
   void buildNode(EventLists& events, const Bounds3& box, Lineage lineage, std::size_t count) {
     std::uint32_t node = writer_.addNode(box);
     Split split;
@@ -143,15 +150,19 @@ private:
       writer_.makeLeaf(node, trianglesOf(events[0]), lineage.depth);
       return;
     }
-    classify(events, split);
+    const OneSided one_sided = classify(events[split.axis], split);
     Bounds3 below_cell = box, above_cell = box;
     below_cell.hi[split.axis] = split.position;
     above_cell.lo[split.axis] = split.position;
+    const std::vector<KdReference> here = straddlers(events[0], count - one_sided.below - one_sided.above);
     EventLists below, above;
-    std::vector<KdReference> here;
-    distribute(events, below_cell, above_cell, below, above, here);
-    writer_.setInnerTriangles(node, here);
-    const std::size_t below_count = countOf(below[0]), above_count = countOf(above[0]);
+    std::size_t below_count = one_sided.below, above_count = one_sided.above;
+    distribute(events, one_sided, here.size(), below, above);
+    if (options_.straddle == StraddlePolicy::node) {
+      writer_.setInnerTriangles(node, here);
+    } else {
+      addStraddlers(here, below_cell, above_cell, below, above, below_count, above_count);
+    }
     auto child = [&](std::size_t side_count) {
       return Lineage{lineage.depth + 1, lineage.costly_splits,
                      lineage.share.part(side_count, below_count + above_count)};
@@ -213,102 +224,197 @@ private:
     return below + above;
   }
 
-  // One sweep per axis over the sorted events, counting the triangles
-  // entirely below, lying in, and reaching above each candidate plane.
-  Split bestSplit(const EventLists& events, const Bounds3& box, std::size_t count) const {
+  // A position on one axis where events lie, and the sweep's counts there.
+  // Each triangle has one start or planar event and one end or planar
+  // event, and at a position ends come before planars before starts.
+  struct Position {
+    std::uint32_t key;
+    std::uint32_t starting_before;  // start and planar events before it
+    std::uint32_t planar_before;    // planar events before it
+    std::uint32_t ended;            // end and planar events up to and at it
+    std::uint32_t planar_through;   // planar events up to and at it
+
+    // Triangles wholly below the position's plane, lying in it, and
+    // reaching above it.
+    std::size_t below() const { return starting_before; }
+    std::size_t planar() const { return planar_through - planar_before; }
+    std::size_t above(std::size_t count) const { return count - ended; }
+  };
+
+  // The counts of a split at the middle of an axis, with the sides
+  // classify() assigns: triangles lying in the plane below.
+  struct MiddleCounts {
+    std::size_t below = 0, above = 0;
+  };
+
+  // The best split: one sweep per axis over the sorted events, and the
+  // middle of the longest axis, considered last.
+  Split bestSplit(const EventLists& events, const Bounds3& box, std::size_t count) {
     Split best;
     if (!(box.surfaceArea() > 0)) return best;
+    const int middle_axis = box.longestAxis();
+    const float middle = 0.5f * (box.lo[middle_axis] + box.hi[middle_axis]);
+    MiddleCounts at_middle;
     for (int axis = 0; axis < 3; ++axis) {
-      const std::vector<Event>& list = events[axis];
-      const SplitCost cost(options_, box, axis, count);
-      std::size_t below = 0, above = count;
-      for (std::size_t i = 0; i < list.size();) {
-        const float position = list[i].position();
-        const std::uint32_t here = list[i].positionKey();
-        std::size_t ending = 0, planar = 0, starting = 0;
-        for (; i < list.size() && list[i].positionKey() == here && list[i].type() == kEnd; ++i) ++ending;
-        for (; i < list.size() && list[i].positionKey() == here && list[i].type() == kPlanar; ++i) ++planar;
-        for (; i < list.size() && list[i].positionKey() == here && list[i].type() == kStart; ++i) ++starting;
-        above -= planar + ending;
-        if (box.lo[axis] < position && position < box.hi[axis]) {
-          float planar_below = cost(position, below + planar, above);
-          float planar_above = planar == 0 ? planar_below : cost(position, below, above + planar);
-          float c = std::min(planar_below, planar_above);
-          if (c < best.cost) {
-            const bool below_side = planar_below <= planar_above;
-            best = {axis, position, below_side, c, below + (below_side ? planar : 0),
-                    above + (below_side ? 0 : planar)};
-          }
-        }
-        below += starting + planar;
+      const std::size_t positions = tallyPositions(events[axis]);
+      sweep(positions, box, axis, count, best);
+      if (axis == middle_axis) at_middle = middleCounts(positions, Event::keyOf(middle), count);
+    }
+    if (count > 1) considerMiddle(box, middle_axis, middle, count, at_middle, best);
+    return best;
+  }
+
+  // The sweep's first pass: the axis's positions and their counts
+  // (positions_), returned as their number. Every event writes the counts
+  // of its position (the first event those before it, the last those up to
+  // it) and moves on only where the position changes: so no branch depends
+  // on how the events fall, which a processor could not predict, and the
+  // counts are running sums, not a chain of choices from one event to the
+  // next.
+  std::size_t tallyPositions(const EventList& list) {
+    const std::size_t n = list.size();
+    if (positions_.size() < n + 1) positions_.resize(n + 1);
+    Position* opening = positions_.data();
+    Position* closing = positions_.data();
+    std::uint32_t starting = 0, planar = 0, ended = 0;
+    bool first_here = true;
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint32_t key = list[i].positionKey();
+      const EventType type = list[i].type();
+      opening->starting_before = starting;
+      opening->planar_before = planar;
+      opening += first_here;
+      starting += type != kEnd;
+      planar += type == kPlanar;
+      ended += type != kStart;
+      closing->key = key;
+      closing->ended = ended;
+      closing->planar_through = planar;
+      const bool last_here = (i + 1 == n) | (list[i + 1 < n ? i + 1 : i].positionKey() != key);
+      closing += last_here;
+      first_here = last_here;
+    }
+    return static_cast<std::size_t>(closing - positions_.data());
+  }
+
+  // The sweep's second pass: the cost of a split at each position inside
+  // the box, with the triangles lying in it on either side; keeps the
+  // cheapest in best.
+  void sweep(std::size_t positions, const Bounds3& box, int axis, std::size_t count, Split& best) const {
+    const SplitCost cost(options_, box, axis, count);
+    const std::uint32_t lo = Event::keyOf(box.lo[axis]), hi = Event::keyOf(box.hi[axis]);
+    for (std::size_t k = 0; k < positions; ++k) {
+      const Position& p = positions_[k];
+      if (!(lo < p.key && p.key < hi)) continue;
+      const float position = Event::positionOf(p.key);
+      const std::size_t below = p.below(), planar = p.planar(), above = p.above(count);
+      const float planar_below = cost(position, below + planar, above);
+      const float planar_above = planar == 0 ? planar_below : cost(position, below, above + planar);
+      const float c = std::min(planar_below, planar_above);
+      if (c < best.cost) {
+        const bool below_side = planar_below <= planar_above;
+        best = {axis, position, below_side, c, below + (below_side ? planar : 0), above + (below_side ? 0 : planar)};
       }
     }
-    if (count > 1) considerMiddle(events, box, count, best);
-    return best;
+  }
+
+  // The counts of a split at the middle key, from the last position up to
+  // it: below, the triangles starting before it or lying in it; above,
+  // those ending or lying beyond it.
+  MiddleCounts middleCounts(std::size_t positions, std::uint32_t middle, std::size_t count) const {
+    const Position* first = positions_.data();
+    const Position* end = first + positions;
+    const Position* after = std::upper_bound(first, end, middle, [](std::uint32_t key, const Position& p) { return key < p.key; });
+    if (after == first) return {0, count};
+    const Position& last = after[-1];
+    std::size_t below = count;  // all start or lie before a middle beyond the last position
+    if (last.key == middle) below = last.below() + last.planar();
+    else if (after != end) below = after->below();
+    return {below, last.above(count)};
   }
 
   // Event planes lie where the triangles' (clipped) boxes begin and end. In
   // a cell whose triangles all span it, such as two meeting along its
   // diagonal, none lies inside; the middle of the longest axis is then the
   // split that begins to part them.
-  void considerMiddle(const EventLists& events, const Bounds3& box, std::size_t count, Split& best) const {
-    const int axis = box.longestAxis();
-    const float position = 0.5f * (box.lo[axis] + box.hi[axis]);
+  void considerMiddle(const Bounds3& box, int axis, float position, std::size_t count,
+                      const MiddleCounts& counts, Split& best) const {
     if (!(box.lo[axis] < position && position < box.hi[axis])) return;
-    // Sides as classify() assigns them, triangles lying in the plane below.
-    std::size_t below = 0, above = 0;
-    const std::uint32_t middle = Event::keyOf(position);
-    for (const Event& e : events[axis]) {
-      const std::uint32_t p = e.positionKey();
-      if ((e.type() == kStart && p < middle) || (e.type() == kPlanar && p <= middle)) ++below;
-      if (e.type() != kStart && p > middle) ++above;
-    }
-    const float c = SplitCost(options_, box, axis, count)(position, below, above);
-    if (c < best.cost) best = {axis, position, true, c, below, above};
+    const float c = SplitCost(options_, box, axis, count)(position, counts.below, counts.above);
+    if (c < best.cost) best = {axis, position, true, c, counts.below, counts.above};
   }
 
-  void classify(const EventLists& events, const Split& split) {
-    for (const Event& e : events[0])
-      if (e.type() != kEnd) side_[e.triangle()] = kBoth;
+  // The node's triangles on one side of the split only.
+  struct OneSided {
+    std::size_t below = 0, above = 0;
+  };
+
+  // Marks each of the node's triangles below, above or on both sides of
+  // the split (side_), from its events on the split's axis, where each
+  // triangle's start comes before its end: a start at or beyond the plane
+  // puts it above, an end up to the plane below, a start before the plane
+  // and an end beyond it on both. Written without branches on the events.
+  OneSided classify(const EventList& list, const Split& split) {
     const std::uint32_t plane = Event::keyOf(split.position);
-    for (const Event& e : events[split.axis]) {
+    OneSided one_sided;
+    for (const Event& e : list) {
       const std::uint32_t p = e.positionKey();
-      if (e.type() == kEnd && p <= plane) {
-        side_[e.triangle()] = kBelow;
-      } else if (e.type() == kStart && p >= plane) {
-        side_[e.triangle()] = kAbove;
-      } else if (e.type() == kPlanar) {
-        bool below = p < plane || (p == plane && split.planar_below);
-        side_[e.triangle()] = below ? kBelow : kAbove;
-      }
+      const EventType type = e.type();
+      const std::uint32_t triangle = e.triangle();
+      const bool planar_below = (p < plane) | ((p == plane) & split.planar_below);
+      const bool lying = type == kPlanar;
+      const bool below = (lying & planar_below) | ((type == kEnd) & (p <= plane));
+      const bool above = (lying & !planar_below) | ((type == kStart) & (p >= plane));
+      const std::uint8_t unchanged = pick<std::uint8_t>(type == kStart, kBoth, side_[triangle]);
+      side_[triangle] = static_cast<Side>(pick<std::uint8_t>(below, kBelow, pick<std::uint8_t>(above, kAbove, unchanged)));
+      one_sided.below += below;
+      one_sided.above += above;
     }
+    return one_sided;
+  }
+
+  // The triangles marked on both sides, in the order of one axis's events.
+  std::vector<KdReference> straddlers(const EventList& list, std::size_t count) const {
+    std::vector<KdReference> here(count + 1);
+    std::size_t k = 0;
+    for (const Event& e : list) {
+      here[k].triangle = e.triangle();
+      k += (e.type() != kEnd) & (side_[e.triangle()] == kBoth);
+    }
+    here.resize(count);
+    return here;
   }
 
   // Splits the node's sorted events between the children, keeping their
-  // order; straddlers stay here (straddle=node) or get new events in both
-  // children, sorted and merged in. Each child's lists are allocated once,
-  // with room for the straddlers' new events.
-  void distribute(EventLists& events, const Bounds3& below_cell, const Bounds3& above_cell,
-                  EventLists& below, EventLists& above, std::vector<KdReference>& here) {
-    for (const Event& e : events[0])
-      if (e.type() != kEnd && side_[e.triangle()] == kBoth) here.push_back({e.triangle(), Bounds3()});
-    const bool clip_straddlers = options_.straddle != StraddlePolicy::node;
-    const std::size_t room = clip_straddlers ? 2 * here.size() : 0;  // at most two events per axis each
+  // order, and frees the node's. Each event is written to both children
+  // and kept by the one its triangle's side names, if any. The children's
+  // lists have room for the straddlers' new events (at most two per axis
+  // each).
+  void distribute(EventLists& events, const OneSided& one_sided, std::size_t straddlers, EventLists& below,
+                  EventLists& above) const {
+    const std::size_t room = options_.straddle == StraddlePolicy::node ? 0 : 2 * straddlers;
     for (int axis = 0; axis < 3; ++axis) {
-      std::size_t below_count = 0, above_count = 0;
+      below[axis] = EventList(2 * one_sided.below + room);
+      above[axis] = EventList(2 * one_sided.above + room);
+      Event* b = below[axis].data();
+      Event* a = above[axis].data();
       for (const Event& e : events[axis]) {
-        below_count += side_[e.triangle()] == kBelow;
-        above_count += side_[e.triangle()] == kAbove;
+        const Side side = side_[e.triangle()];
+        *b = e;
+        *a = e;
+        b += side == kBelow;
+        a += side == kAbove;
       }
-      below[axis].reserve(below_count + room);
-      above[axis].reserve(above_count + room);
-      for (const Event& e : events[axis]) {
-        if (side_[e.triangle()] == kBelow) below[axis].push_back(e);
-        else if (side_[e.triangle()] == kAbove) above[axis].push_back(e);
-      }
-      std::vector<Event>().swap(events[axis]);
+      below[axis].resize(static_cast<std::size_t>(b - below[axis].data()));
+      above[axis].resize(static_cast<std::size_t>(a - above[axis].data()));
+      events[axis] = EventList();
     }
-    if (!clip_straddlers) return;
+  }
+
+  // Gives the straddlers new events in both children, from their parts in
+  // each cell, sorted and merged in; counts those that reach each cell.
+  void addStraddlers(const std::vector<KdReference>& here, const Bounds3& below_cell, const Bounds3& above_cell,
+                     EventLists& below, EventLists& above, std::size_t& below_count, std::size_t& above_count) {
     for (int axis = 0; axis < 3; ++axis) {
       fresh_below_[axis].clear();
       fresh_above_[axis].clear();
@@ -316,11 +422,16 @@ private:
     for (const KdReference& r : here) {
       Bounds3 whole = soup_.bounds(r.triangle);
       Bounds3 b = boundsInCell(soup_, r.triangle, whole, below_cell, options_.straddle);
-      if (!b.isEmpty()) addEvents(r.triangle, b, fresh_below_);
+      if (!b.isEmpty()) {
+        addEvents(r.triangle, b, fresh_below_);
+        ++below_count;
+      }
       Bounds3 a = boundsInCell(soup_, r.triangle, whole, above_cell, options_.straddle);
-      if (!a.isEmpty()) addEvents(r.triangle, a, fresh_above_);
+      if (!a.isEmpty()) {
+        addEvents(r.triangle, a, fresh_above_);
+        ++above_count;
+      }
     }
-    here.clear();
     for (int axis = 0; axis < 3; ++axis) {
       mergeInto(fresh_below_[axis], below[axis]);
       mergeInto(fresh_above_[axis], above[axis]);
@@ -330,13 +441,14 @@ private:
   // Sorts the fresh events and merges them into the sorted list in place,
   // from the back (the list has room for them). No two events are equal: a
   // straddler's old events stayed behind.
-  static void mergeInto(std::vector<Event>& fresh, std::vector<Event>& list) {
+  static void mergeInto(std::vector<Event>& fresh, EventList& list) {
     std::sort(fresh.begin(), fresh.end());
     std::size_t i = list.size(), j = fresh.size();
+    Event* out = list.data();
     list.resize(i + j);
     for (std::size_t k = i + j; j > 0;) {
-      if (i > 0 && fresh[j - 1] < list[i - 1]) list[--k] = list[--i];
-      else list[--k] = fresh[--j];
+      if (i > 0 && fresh[j - 1] < out[i - 1]) out[--k] = out[--i];
+      else out[--k] = fresh[--j];
     }
   }
 
@@ -346,7 +458,8 @@ private:
   unsigned depth_limit_;
   unsigned fork_levels_;
   std::vector<Side> side_;  // per triangle, valid for the node being split
-  EventLists fresh_below_, fresh_above_;  // the straddlers' new events, reused node after node
+  std::vector<Position> positions_;  // the sweep's positions on one axis, reused axis after axis
+  std::array<std::vector<Event>, 3> fresh_below_, fresh_above_;  // the straddlers' new events, reused node after node
 };
 
 }  // namespace

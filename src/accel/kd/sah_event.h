@@ -6,8 +6,10 @@
 // planars before starts (which the sweep relies on), and ties fall to the
 // triangle, an order that does not depend on how the events came.
 
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <memory>
 
 namespace kdtrace {
 
@@ -18,15 +20,18 @@ public:
   // Triangle indices below this fit beside the type.
   static constexpr std::uint32_t kTriangleLimit = 1u << 30;
 
-  Event() : key_(0) {}
+  // Uninitialized, so that a buffer of events is not cleared before it is
+  // filled (see EventList).
+  Event() = default;
   Event(float position, std::uint32_t triangle, EventType type)
       : key_(std::uint64_t(monotonic(position)) << 32 | std::uint64_t(type) << 30 | triangle) {}
 
-  float position() const { return fromMonotonic(positionKey()); }
+  float position() const { return positionOf(positionKey()); }
   // Ordered as the positions are, equal for equal ones (-0 is stored as
   // +0): positions compare as these keys without being decoded.
   std::uint32_t positionKey() const { return static_cast<std::uint32_t>(key_ >> 32); }
   static std::uint32_t keyOf(float position) { return monotonic(position); }
+  static float positionOf(std::uint32_t key) { return fromMonotonic(key); }
   EventType type() const { return static_cast<EventType>((key_ >> 30) & 3u); }
   std::uint32_t triangle() const { return static_cast<std::uint32_t>(key_) & (kTriangleLimit - 1); }
 
@@ -51,5 +56,34 @@ private:
   std::uint64_t key_;
 };
 static_assert(sizeof(Event) == 8, "events are eight bytes");
+
+// A node's events on one axis, in order: a buffer allocated once with room
+// for all that can come, filled without the checks of growing a vector and
+// without clearing it first. Writing one past the last event is allowed
+// (the capacity counts it), so that a loop can write every event and
+// advance only past those it keeps.
+class EventList {
+public:
+  EventList() = default;
+  explicit EventList(std::size_t capacity) : events_(new Event[capacity + 1]), capacity_(capacity) {}
+
+  std::size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+  std::size_t capacity() const { return capacity_; }
+  Event* data() { return events_.get(); }
+  const Event* begin() const { return events_.get(); }
+  const Event* end() const { return events_.get() + size_; }
+  const Event& operator[](std::size_t i) const { return events_[i]; }
+  const Event& front() const { return events_[0]; }
+  const Event& back() const { return events_[size_ - 1]; }
+
+  void push_back(const Event& e) { events_[size_++] = e; }
+  // Sets the size after writing through data(); at most the capacity.
+  void resize(std::size_t size) { size_ = size; }
+
+private:
+  std::unique_ptr<Event[]> events_;
+  std::size_t size_ = 0, capacity_ = 0;
+};
 
 }  // namespace kdtrace
