@@ -48,5 +48,44 @@ TEST(SahEvent, SortsByPositionThenEndsPlanarsStarts) {
   EXPECT_LT(Event::keyOf(std::numeric_limits<float>::lowest()), Event::keyOf(-1.0f));
 }
 
+// The build's first sort takes events appended triangle by triangle and
+// must leave them as a full comparison sort does.
+TEST(SahEvent, RadixSortFromTriangleOrderEqualsComparisonSort) {
+  std::mt19937 random(11);
+  std::uniform_int_distribution<int> grid(-300, 300), type(0, 2);
+  std::uniform_real_distribution<float> wide(-1e30f, 1e30f);
+  for (std::size_t n : {0, 1, 7, 5000}) {
+    EventList list(2 * n);
+    std::vector<Event> expected;
+    for (std::uint32_t t = 0; t < n; ++t) {
+      // Two events per triangle, many sharing a position, some far apart.
+      const float a = t % 5 == 0 ? wide(random) : static_cast<float>(grid(random)) * 0.125f;
+      for (const Event& e : {Event(a, t, static_cast<EventType>(type(random))), Event(-a, t, kEnd)}) {
+        list.push_back(e);
+        expected.push_back(e);
+      }
+    }
+    list.sortFromTriangleOrder();
+    std::sort(expected.begin(), expected.end());
+    ASSERT_EQ(list.size(), expected.size());
+    for (std::size_t i = 0; i < expected.size(); ++i) ASSERT_EQ(list[i].key(), expected[i].key()) << "n " << n << " at " << i;
+  }
+}
+
+// Events that all share the top digit (positions of one sign and
+// exponent) skip that pass and must still come out sorted.
+TEST(SahEvent, RadixSortWithOneTopDigit) {
+  EventList list(64);
+  std::vector<Event> expected;
+  for (std::uint32_t t = 0; t < 64; ++t) {
+    const Event e(1.0f + static_cast<float>((t * 37) % 64) / 1024.0f, t, t % 2 ? kStart : kEnd);
+    list.push_back(e);
+    expected.push_back(e);
+  }
+  list.sortFromTriangleOrder();
+  std::sort(expected.begin(), expected.end());
+  for (std::size_t i = 0; i < expected.size(); ++i) ASSERT_EQ(list[i].key(), expected[i].key());
+}
+
 }  // namespace
 }  // namespace kdtrace::testing

@@ -120,7 +120,7 @@ public:
     EventLists events;
     for (auto& list : events) list = EventList(2 * references.size());
     for (const KdReference& r : references) addEvents(r.triangle, r.bounds, events);
-    for (auto& list : events) std::sort(list.data(), list.data() + list.size());
+    for (auto& list : events) list.sortFromTriangleOrder();
     buildNode(events, scene_box, Lineage{0, 0, ReferenceShare::whole(soup_.size())}, references.size());
     return writer_.finish();
   }

@@ -31,11 +31,19 @@ public:
   // +0): positions compare as these keys without being decoded.
   std::uint32_t positionKey() const { return static_cast<std::uint32_t>(key_ >> 32); }
   static std::uint32_t keyOf(float position) { return monotonic(position); }
-  static float positionOf(std::uint32_t key) { return fromMonotonic(key); }
+  // The position of a key (the inverse of keyOf).
+  static float positionOf(std::uint32_t key) {
+    const std::uint32_t bits = (key & 0x80000000u) ? key & 0x7fffffffu : ~key;
+    float x;
+    std::memcpy(&x, &bits, sizeof x);
+    return x;
+  }
   EventType type() const { return static_cast<EventType>((key_ >> 30) & 3u); }
   std::uint32_t triangle() const { return static_cast<std::uint32_t>(key_) & (kTriangleLimit - 1); }
 
   bool operator<(const Event& o) const { return key_ < o.key_; }
+  // The whole key, position bits, type and triangle.
+  std::uint64_t key() const { return key_; }
 
 private:
   // A float's bits as an unsigned integer that orders as the float does
@@ -45,12 +53,6 @@ private:
     std::uint32_t bits;
     std::memcpy(&bits, &x, sizeof bits);
     return (bits & 0x80000000u) ? ~bits : bits | 0x80000000u;
-  }
-  static float fromMonotonic(std::uint32_t key) {
-    const std::uint32_t bits = (key & 0x80000000u) ? key & 0x7fffffffu : ~key;
-    float x;
-    std::memcpy(&x, &bits, sizeof x);
-    return x;
   }
 
   std::uint64_t key_;
@@ -81,9 +83,41 @@ public:
   // Sets the size after writing through data(); at most the capacity.
   void resize(std::size_t size) { size_ = size; }
 
+  // Sorts events that were appended in the order of their triangles (as
+  // the first events of a build are), as std::sort would: a stable radix
+  // sort over the position and type bits alone, since the triangle bits
+  // are in order already. Three passes over millions of events take a
+  // fraction of the time of comparison sorting them.
+  void sortFromTriangleOrder();
+
 private:
   std::unique_ptr<Event[]> events_;
   std::size_t size_ = 0, capacity_ = 0;
 };
+
+inline void EventList::sortFromTriangleOrder() {
+  // Digits of 11, 11 and 12 bits above the triangle's 30.
+  constexpr int kShifts[3] = {30, 41, 52};
+  constexpr std::size_t kBuckets = 1 << 12;
+  std::unique_ptr<std::size_t[]> counts(new std::size_t[3 * kBuckets]());
+  const auto digit = [&](const Event& e, int pass) {
+    return static_cast<std::size_t>(e.key() >> kShifts[pass]) & (kBuckets - 1);
+  };
+  for (std::size_t i = 0; i < size_; ++i)
+    for (int pass = 0; pass < 3; ++pass) ++counts[pass * kBuckets + digit(events_[i], pass)];
+  std::unique_ptr<Event[]> sorted(new Event[capacity_ + 1]);
+  for (int pass = 0; pass < 3; ++pass) {
+    std::size_t* bucket = &counts[pass * kBuckets];
+    if (size_ == 0 || bucket[digit(events_[0], pass)] == size_) continue;  // one digit for all: in order
+    std::size_t start = 0;
+    for (std::size_t b = 0; b < kBuckets; ++b) {
+      const std::size_t n = bucket[b];
+      bucket[b] = start;
+      start += n;
+    }
+    for (std::size_t i = 0; i < size_; ++i) sorted[bucket[digit(events_[i], pass)]++] = events_[i];
+    events_.swap(sorted);
+  }
+}
 
 }  // namespace kdtrace
