@@ -224,21 +224,16 @@ private:
     return below + above;
   }
 
-  // A position on one axis where events lie, and the sweep's counts there.
-  // Each triangle has one start or planar event and one end or planar
-  // event, and at a position ends come before planars before starts.
+  // A position on one axis where events lie, and the sweep's running
+  // counts up to and at it. Each triangle has one start or planar event and
+  // one end or planar event, and at a position ends come before planars
+  // before starts; so the counts before a position are those through the
+  // one before it.
   struct Position {
     std::uint32_t key;
-    std::uint32_t starting_before;  // start and planar events before it
-    std::uint32_t planar_before;    // planar events before it
-    std::uint32_t ended;            // end and planar events up to and at it
-    std::uint32_t planar_through;   // planar events up to and at it
-
-    // Triangles wholly below the position's plane, lying in it, and
-    // reaching above it.
-    std::size_t below() const { return starting_before; }
-    std::size_t planar() const { return planar_through - planar_before; }
-    std::size_t above(std::size_t count) const { return count - ended; }
+    std::uint32_t started;  // start and planar events up to and at it
+    std::uint32_t planar;   // planar events up to and at it
+    std::uint32_t ended;    // end and planar events up to and at it
   };
 
   // The counts of a split at the middle of an axis, with the sides
@@ -274,40 +269,35 @@ private:
   std::size_t tallyPositions(const EventList& list) {
     const std::size_t n = list.size();
     if (positions_.size() < n + 1) positions_.resize(n + 1);
-    Position* opening = positions_.data();
-    Position* closing = positions_.data();
-    std::uint32_t starting = 0, planar = 0, ended = 0;
-    bool first_here = true;
+    Position* out = positions_.data();
+    std::uint32_t started = 0, planar = 0, ended = 0;
     for (std::size_t i = 0; i < n; ++i) {
       const std::uint32_t key = list[i].positionKey();
       const EventType type = list[i].type();
-      opening->starting_before = starting;
-      opening->planar_before = planar;
-      opening += first_here;
-      starting += type != kEnd;
+      started += type != kEnd;
       planar += type == kPlanar;
       ended += type != kStart;
-      closing->key = key;
-      closing->ended = ended;
-      closing->planar_through = planar;
-      const bool last_here = (i + 1 == n) | (list[i + 1 < n ? i + 1 : i].positionKey() != key);
-      closing += last_here;
-      first_here = last_here;
+      *out = {key, started, planar, ended};
+      out += (i + 1 == n) | (list[i + 1 < n ? i + 1 : i].positionKey() != key);
     }
-    return static_cast<std::size_t>(closing - positions_.data());
+    return static_cast<std::size_t>(out - positions_.data());
   }
 
   // The sweep's second pass: the cost of a split at each position inside
   // the box, with the triangles lying in it on either side; keeps the
-  // cheapest in best.
+  // cheapest in best. Below a position's plane lie the triangles started
+  // before it, above it those not ended at it.
   void sweep(std::size_t positions, const Bounds3& box, int axis, std::size_t count, Split& best) const {
     const SplitCost cost(options_, box, axis, count);
     const std::uint32_t lo = Event::keyOf(box.lo[axis]), hi = Event::keyOf(box.hi[axis]);
+    std::size_t started_before = 0, planar_before = 0;
     for (std::size_t k = 0; k < positions; ++k) {
       const Position& p = positions_[k];
+      const std::size_t below = started_before, planar = p.planar - planar_before, above = count - p.ended;
+      started_before = p.started;
+      planar_before = p.planar;
       if (!(lo < p.key && p.key < hi)) continue;
       const float position = Event::positionOf(p.key);
-      const std::size_t below = p.below(), planar = p.planar(), above = p.above(count);
       const float planar_below = cost(position, below + planar, above);
       const float planar_above = planar == 0 ? planar_below : cost(position, below, above + planar);
       const float c = std::min(planar_below, planar_above);
@@ -319,18 +309,19 @@ private:
   }
 
   // The counts of a split at the middle key, from the last position up to
-  // it: below, the triangles starting before it or lying in it; above,
-  // those ending or lying beyond it.
+  // it: below, the triangles starting before the middle or lying in it;
+  // above, those ending or lying beyond it.
   MiddleCounts middleCounts(std::size_t positions, std::uint32_t middle, std::size_t count) const {
     const Position* first = positions_.data();
-    const Position* end = first + positions;
-    const Position* after = std::upper_bound(first, end, middle, [](std::uint32_t key, const Position& p) { return key < p.key; });
+    const Position* after = std::upper_bound(first, first + positions, middle,
+                                             [](std::uint32_t key, const Position& p) { return key < p.key; });
     if (after == first) return {0, count};
     const Position& last = after[-1];
-    std::size_t below = count;  // all start or lie before a middle beyond the last position
-    if (last.key == middle) below = last.below() + last.planar();
-    else if (after != end) below = after->below();
-    return {below, last.above(count)};
+    if (last.key != middle) return {last.started, count - last.ended};
+    // Those starting at the middle are not below it; those lying in it are.
+    const std::size_t started_before = after - first >= 2 ? after[-2].started : 0;
+    const std::size_t planar_before = after - first >= 2 ? after[-2].planar : 0;
+    return {started_before + (last.planar - planar_before), count - last.ended};
   }
 
   // Event planes lie where the triangles' (clipped) boxes begin and end. In
