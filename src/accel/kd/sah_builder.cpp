@@ -6,6 +6,13 @@
 // node finds its best plane with one sweep per axis, and hands its sorted
 // events down to its children by a stable split, so that only the events of
 // triangles that straddle the plane are made anew and sorted.
+//
+// The loops over a node's events decide nothing by branches on the events:
+// where the events fall is what a processor cannot predict, and a
+// mispredicted branch per event cost as much as the rest of the work. The
+// sweep first writes each position's running counts, then costs the
+// positions; classification and distribution write every event and advance
+// by what it is.
 
 #include "accel/kd/kd_build_support.h"
 #include "accel/kd/kd_builder.h"
