@@ -267,12 +267,11 @@ private:
   }
 
   // The sweep's first pass: the axis's positions and their counts
-  // (positions_), returned as their number. Every event writes the counts
-  // of its position (the first event those before it, the last those up to
-  // it) and moves on only where the position changes: so no branch depends
-  // on how the events fall, which a processor could not predict, and the
-  // counts are running sums, not a chain of choices from one event to the
-  // next.
+  // (positions_), returned as their number. Every event writes the running
+  // counts through it to its position's record and moves on to the next
+  // record only where the position changes, so that the last event at a
+  // position leaves the counts up to and at it: no branch depends on how
+  // the events fall, and the counts are plain running sums.
   std::size_t tallyPositions(const EventList& list) {
     const std::size_t n = list.size();
     if (positions_.size() < n + 1) positions_.resize(n + 1);
