@@ -40,6 +40,10 @@ void addAcceleratorOptions(CLI::App& command, AcceleratorArguments& a) {
                      "leaves as blocks of 4 or 8 triangles, tested at once (SSE, AVX) with --test moller-trumbore; "
                      "0: none (the presets'; the bench's tree: 8)")
       ->check(CLI::IsMember({0, 4, 8}));
+  command.add_option("--binned-above", a.binned_above,
+                     "SAH nodes of at least this many triangles split at the boundaries of 1024 bins per axis, "
+                     "not at every event: a quicker build (0: never, the presets'; the bench's tree: 1024)")
+      ->check(CLI::Range(0, 1 << 30));
 }
 
 AcceleratorChoice finishChoice(const AcceleratorArguments& a) {
@@ -63,6 +67,7 @@ AcceleratorChoice finishChoice(const AcceleratorArguments& a) {
   if (a.empty_bonus >= 0) kd.empty_bonus = a.empty_bonus;
   if (a.termination_factor > 0) kd.termination_factor = a.termination_factor;
   if (a.leaf_block_width >= 0) kd.leaf_block_width = static_cast<unsigned>(a.leaf_block_width);
+  if (a.binned_above >= 0) kd.binned_above = static_cast<unsigned>(a.binned_above);
   return choice;
 }
 

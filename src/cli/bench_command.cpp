@@ -40,7 +40,9 @@ namespace {
 // eight 10 % more; with a block costed at one step rather than fast's 20
 // the trees are half the size and trace 10 to 15 % faster on the large
 // scenes), and a smaller tree, built sooner. (An empty bonus of 0.4 or
-// more leaves the dragon's tree too shallow.)
+// more leaves the dragon's tree too shallow.) Nodes of 1024 triangles or
+// more are split by binning: builds a quarter sooner on the large scenes
+// at the same traversal work (steps and tests per ray within 1 %).
 AcceleratorArguments quickestTrace() {
   AcceleratorArguments a;
   a.accel = "fast";
@@ -49,6 +51,7 @@ AcceleratorArguments quickestTrace() {
   a.empty_bonus = 0.3f;
   a.leaf_block_width = 8;
   a.intersection_cost = 1;
+  a.binned_above = 1024;
   return a;
 }
 
@@ -313,7 +316,7 @@ void addBenchCommand(CLI::App& app) {
   CLI::App* command = app.add_subcommand(
       "bench",
       "Trace the same images through a kdtrace tree (default: fast with --termination-factor 1 --extra-depth 0 "
-      "--empty-bonus 0.3 --leaf-blocks 8 --intersection-cost 1, the quickest trace measured) and through Embree, and compare");
+      "--empty-bonus 0.3 --leaf-blocks 8 --intersection-cost 1 --binned-above 1024, the quickest trace measured) and through Embree, and compare");
   command->add_option("--scenes", a->scenes, "teapot, teapot-100k, teapot-1.6m, dragon, or OBJ/PLY files")
       ->capture_default_str();
   command->add_option("--dragon", a->dragon, "the Stanford dragon (scripts/bench fetches it)")->capture_default_str();

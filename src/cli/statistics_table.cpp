@@ -41,6 +41,7 @@ nlohmann::ordered_json configuration(const AcceleratorChoice& choice) {
   c["empty_bonus"] = decimal(kd.empty_bonus);
   c["termination_factor"] = decimal(kd.termination_factor);
   c["leaf_block_width"] = kd.leaf_block_width;
+  c["binned_above"] = kd.binned_above;
   c["build_threads"] = kd.build_threads;
   return c;
 }

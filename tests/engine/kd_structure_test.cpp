@@ -1,6 +1,7 @@
 // The k-d tree builders: every triangle that can be hit is stored where rays
 // will find it, and degenerate input keeps depth and memory bounded.
 
+#include "accel/kd/kd_build_support.h"
 #include "accel/kd/kd_builder.h"
 #include "engine/test_scenes.h"
 #include "scene/teapot.h"
@@ -193,10 +194,13 @@ TEST(KdStructure, TerminationFactorStopsOnTrianglesNoPlaneCanPart) {
 // them: the same tree, node for node.
 TEST(KdStructure, ParallelBuildGivesTheSameTree) {
   const TriangleSoup soup(makeTeapot(20));
-  for (StraddlePolicy straddle : {StraddlePolicy::node, StraddlePolicy::clip}) {
+  for (auto [straddle, binned_above] : {std::pair{StraddlePolicy::node, 0u}, std::pair{StraddlePolicy::clip, 0u},
+                                        std::pair{StraddlePolicy::node, 256u}, std::pair{StraddlePolicy::clip, 256u}}) {
+    SCOPED_TRACE(toString(straddle) + ", binned above " + std::to_string(binned_above));
     KdTreeOptions options = fastOptions();
     options.straddle = straddle;
     options.bounds = ChildBounds::tight;
+    options.binned_above = binned_above;
     options.build_threads = 1;
     KdTree one = buildKdTree(soup, options);
     options.build_threads = 4;
@@ -221,6 +225,45 @@ TEST(KdStructure, ParallelBuildGivesTheSameTree) {
     EXPECT_EQ(one.leaves, four.leaves);
     EXPECT_EQ(one.max_depth, four.max_depth);
   }
+}
+
+// The SAH's own measure of a tree: the expected cost of a ray through the
+// scene box, each node's steps and each leaf's tests weighted by the
+// chance that a ray through the scene box meets the node's cell.
+double expectedCost(const KdTree& tree, const KdTreeOptions& options, std::uint32_t node, const Bounds3& cell,
+                    double root_area) {
+  const double chance = cell.surfaceArea() / root_area;
+  const KdNode& n = tree.nodes[node];
+  if (n.isLeaf()) return chance * options.intersection_cost * options.leafTests(n.leafTriangles().count);
+  Bounds3 below = cell, above = cell;
+  below.hi[n.axis()] = n.split;
+  above.lo[n.axis()] = n.split;
+  return chance * options.traversal_cost + expectedCost(tree, options, node + 1, below, root_area) +
+         expectedCost(tree, options, n.aboveChild(), above, root_area);
+}
+
+// Binned planes lie within a bin (a 1024th of the node) of the exact ones:
+// with the upper levels of a 25,000-triangle teapot binned, the bench's
+// tree costs about what the exact one does by the SAH's own measure.
+TEST(KdStructure, BinnedUpperLevelsCostAboutWhatTheExactOnesDo) {
+  const TriangleSoup soup(makeTeapot(20));
+  Bounds3 scene_box;
+  initialReferences(soup, scene_box);
+  KdTreeOptions options = fastOptions();
+  options.termination_factor = 1;
+  options.extra_depth = 0;
+  options.empty_bonus = 0.3f;
+  options.leaf_block_width = 8;
+  options.intersection_cost = 1;
+  const KdTree exact = buildKdTree(soup, options);
+  options.binned_above = 1024;
+  const KdTree binned = buildKdTree(soup, options);
+  EXPECT_NE(binned.nodes.size(), exact.nodes.size());  // the upper levels did change
+  const double area = scene_box.surfaceArea();
+  const double exact_cost = expectedCost(exact, options, 0, scene_box, area);
+  const double binned_cost = expectedCost(binned, options, 0, scene_box, area);
+  EXPECT_LT(binned_cost, 1.02 * exact_cost) << "exact " << exact_cost;
+  EXPECT_GT(binned_cost, 0.98 * exact_cost) << "exact " << exact_cost;
 }
 
 TEST(KdStructure, EmptySceneGivesAnEmptyLeaf) {

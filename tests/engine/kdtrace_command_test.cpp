@@ -157,6 +157,7 @@ TEST_F(KdtraceCommand, BenchReportsEverySystemsFigures) {
   EXPECT_EQ(bench["accelerator"]["extra_depth"], 0);
   EXPECT_FLOAT_EQ(bench["accelerator"]["empty_bonus"].get<float>(), 0.3f);
   EXPECT_EQ(bench["accelerator"]["leaf_block_width"], 8);
+  EXPECT_EQ(bench["accelerator"]["binned_above"], 1024);
   EXPECT_FLOAT_EQ(bench["accelerator"]["intersection_cost"].get<float>(), 1.0f);
   EXPECT_EQ(bench["test"], "moller-trumbore");
 }

@@ -45,6 +45,20 @@ std::vector<KdTreeOptions> allKdVariants() {
   KdTreeOptions recursive = classicOptions();
   recursive.leaf_block_width = 8;
   variants.push_back(recursive);
+  // The upper levels binned (nodes of 64 triangles or more): under the
+  // bench's tree, and with straddlers kept in their nodes, tight bounds,
+  // searched recursively.
+  KdTreeOptions binned = quickest;
+  binned.binned_above = 64;
+  variants.push_back(binned);
+  KdTreeOptions binned_node;
+  binned_node.split = SplitMethod::sah;
+  binned_node.straddle = StraddlePolicy::node;
+  binned_node.bounds = ChildBounds::tight;
+  binned_node.traversal = Traversal::recursive;
+  binned_node.leaf_size = 1;
+  binned_node.binned_above = 64;
+  variants.push_back(binned_node);
   return variants;
 }
 
@@ -52,6 +66,7 @@ std::string describe(const KdTreeOptions& o) {
   std::string name = toString(o.split) + "/" + toString(o.straddle) + "/" + toString(o.bounds) + "/" + toString(o.traversal);
   if (o.termination_factor != 1) name += "/termination " + std::to_string(o.termination_factor);
   if (o.leaf_block_width > 0) name += "/leaf blocks of " + std::to_string(o.leaf_block_width);
+  if (o.binned_above > 0) name += "/binned above " + std::to_string(o.binned_above);
   return name;
 }
 

@@ -63,6 +63,14 @@ struct KdTreeOptions {
   // costs what one does. 0: no blocks.
   unsigned leaf_block_width = 0;
 
+  // SAH nodes with at least this many references find their split among
+  // the boundaries of 1024 bins per axis over the node's box, rather than
+  // at every event (0: never). Binning a node takes one pass over its
+  // references and needs no sorted events: the events are made and sorted
+  // only for the subtrees below the threshold. Binned planes lie within a
+  // bin of the exact ones, which matters little in nodes this large.
+  unsigned binned_above = 0;
+
   // Threads building subtrees of the SAH tree (0: all cores). The tree is
   // the same, node for node, whatever the number.
   unsigned build_threads = 0;

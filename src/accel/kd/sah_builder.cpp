@@ -114,6 +114,9 @@ constexpr unsigned kCostlySplits = 6;
 // handing them to another costs more than it saves.
 constexpr std::size_t kParallelTriangles = 4096;
 
+// Bins per axis of the binned SAH (KdTreeOptions::binned_above).
+constexpr std::size_t kBins = 1024;
+
 class SahBuilder {
 public:
   // Forks a thread for the above child at depths below fork_levels.
@@ -123,12 +126,8 @@ public:
 
   KdTree build() {
     Bounds3 scene_box;
-    const std::vector<KdReference> references = initialReferences(soup_, scene_box);
-    EventLists events;
-    for (auto& list : events) list = EventList(2 * references.size());
-    for (const KdReference& r : references) addEvents(r.triangle, r.bounds, events);
-    for (auto& list : events) list.sortFromTriangleOrder();
-    buildNode(events, scene_box, Lineage{0, 0, ReferenceShare::whole(soup_.size())}, references.size());
+    std::vector<KdReference> references = initialReferences(soup_, scene_box);
+    buildBinnedNode(references, scene_box, Lineage{0, 0, ReferenceShare::whole(soup_.size())});
     return writer_.finish();
   }
 
@@ -148,6 +147,19 @@ private:
     return triangles;
   }
 
+  // A split node's two children before they are built: their events or
+  // references, cells and triangle counts.
+  template <typename Triangles>
+  struct Children {
+    Children(const Bounds3& box, const Split& split) : below_cell(box), above_cell(box) {
+      below_cell.hi[split.axis] = split.position;
+      above_cell.lo[split.axis] = split.position;
+    }
+    Triangles below, above;
+    Bounds3 below_cell, above_cell;
+    std::size_t below_count = 0, above_count = 0;
+  };
+
   // count: the node's triangles.
   void buildNode(EventLists& events, const Bounds3& box, Lineage lineage, std::size_t count) {
     std::uint32_t node = writer_.addNode(box);
@@ -158,38 +170,71 @@ private:
       return;
     }
     const OneSided one_sided = classify(events[split.axis], split);
-    Bounds3 below_cell = box, above_cell = box;
-    below_cell.hi[split.axis] = split.position;
-    above_cell.lo[split.axis] = split.position;
     const std::vector<KdReference> here = straddlers(events[0], count - one_sided.below - one_sided.above);
-    EventLists below, above;
-    std::size_t below_count = one_sided.below, above_count = one_sided.above;
-    distribute(events, one_sided, here.size(), below, above);
+    Children<EventLists> children(box, split);
+    children.below_count = one_sided.below;
+    children.above_count = one_sided.above;
+    distribute(events, one_sided, here.size(), children.below, children.above);
     if (options_.straddle == StraddlePolicy::node) {
       writer_.setInnerTriangles(node, here);
     } else {
-      addStraddlers(here, below_cell, above_cell, below, above, below_count, above_count);
+      addStraddlers(here, children);
     }
+    buildChildren(node, split, children, lineage, count);
+  }
+
+  // A node of at least options_.binned_above references, split at the
+  // best of its bins' boundaries; below that, the node's events are made
+  // and sorted, and its subtree is built from them. The references are in
+  // the order of their triangles (initialReferences makes them so and
+  // partitioning keeps it), as sortFromTriangleOrder needs.
+  void buildBinnedNode(std::vector<KdReference>& references, const Bounds3& box, Lineage lineage) {
+    const std::size_t count = references.size();
+    if (options_.binned_above == 0 || count < options_.binned_above) {
+      EventLists events = eventsOf(references);
+      std::vector<KdReference>().swap(references);
+      buildNode(events, box, lineage, count);
+      return;
+    }
+    std::uint32_t node = writer_.addNode(box);
+    Split split;
+    if (lineage.depth < depth_limit_) split = bestBinnedSplit(references, box, count);
+    if (!worthSplitting(split, count, lineage)) {
+      writer_.makeLeaf(node, references, lineage.depth);
+      return;
+    }
+    Children<std::vector<KdReference>> children(box, split);
+    std::vector<KdReference> here;
+    partition(references, split, children, here);
+    std::vector<KdReference>().swap(references);
+    writer_.setInnerTriangles(node, here);
+    buildChildren(node, split, children, lineage, count);
+  }
+
+  // Builds a split node's children, the above subtree near the root on a
+  // thread of its own, with its own writer and classification marks,
+  // appended once the below subtree is written: the same layout as one
+  // thread writes.
+  template <typename Triangles>
+  void buildChildren(std::uint32_t node, const Split& split, Children<Triangles>& c, const Lineage& lineage,
+                     std::size_t count) {
     auto child = [&](std::size_t side_count) {
       return Lineage{lineage.depth + 1, lineage.costly_splits,
-                     lineage.share.part(side_count, below_count + above_count)};
+                     lineage.share.part(side_count, c.below_count + c.above_count)};
     };
     std::uint32_t above_node;
     if (lineage.depth < fork_levels_ && count >= kParallelTriangles) {
-      // The above subtree on a thread of its own, with its own writer and
-      // classification marks, appended once the below subtree is written:
-      // the same layout as one thread writes.
-      auto above_subtree = std::async(std::launch::async, [this, &above, above_cell, above_count, l = child(above_count)] {
+      auto above_subtree = std::async(std::launch::async, [this, &c, l = child(c.above_count)] {
         SahBuilder builder(soup_, options_, fork_levels_);
-        builder.buildChild(above, above_cell, l, above_count);
+        builder.buildChild(c.above, c.above_cell, l, c.above_count);
         return builder.writer_.subtree();
       });
-      buildChild(below, below_cell, child(below_count), below_count);
+      buildChild(c.below, c.below_cell, child(c.below_count), c.below_count);
       above_node = writer_.appendSubtree(above_subtree.get());
     } else {
-      buildChild(below, below_cell, child(below_count), below_count);
+      buildChild(c.below, c.below_cell, child(c.below_count), c.below_count);
       above_node = writer_.nodeCount();
-      buildChild(above, above_cell, child(above_count), above_count);
+      buildChild(c.above, c.above_cell, child(c.above_count), c.above_count);
     }
     writer_.makeInner(node, split.axis, split.position, above_node);
   }
@@ -221,6 +266,11 @@ private:
       }
     }
     buildNode(events, box, lineage, count);
+  }
+
+  void buildChild(std::vector<KdReference>& references, const Bounds3& cell, Lineage lineage, std::size_t) {
+    const Bounds3 box = options_.bounds == ChildBounds::tight ? tightBox(references, cell) : cell;
+    buildBinnedNode(references, box, lineage);
   }
 
   // The references the children hold between them when below and above
@@ -410,29 +460,110 @@ private:
 
   // Gives the straddlers new events in both children, from their parts in
   // each cell, sorted and merged in; counts those that reach each cell.
-  void addStraddlers(const std::vector<KdReference>& here, const Bounds3& below_cell, const Bounds3& above_cell,
-                     EventLists& below, EventLists& above, std::size_t& below_count, std::size_t& above_count) {
+  void addStraddlers(const std::vector<KdReference>& here, Children<EventLists>& c) {
     for (int axis = 0; axis < 3; ++axis) {
       fresh_below_[axis].clear();
       fresh_above_[axis].clear();
     }
     for (const KdReference& r : here) {
       Bounds3 whole = soup_.bounds(r.triangle);
-      Bounds3 b = boundsInCell(soup_, r.triangle, whole, below_cell, options_.straddle);
+      Bounds3 b = boundsInCell(soup_, r.triangle, whole, c.below_cell, options_.straddle);
       if (!b.isEmpty()) {
         addEvents(r.triangle, b, fresh_below_);
-        ++below_count;
+        ++c.below_count;
       }
-      Bounds3 a = boundsInCell(soup_, r.triangle, whole, above_cell, options_.straddle);
+      Bounds3 a = boundsInCell(soup_, r.triangle, whole, c.above_cell, options_.straddle);
       if (!a.isEmpty()) {
         addEvents(r.triangle, a, fresh_above_);
-        ++above_count;
+        ++c.above_count;
       }
     }
     for (int axis = 0; axis < 3; ++axis) {
-      mergeInto(fresh_below_[axis], below[axis]);
-      mergeInto(fresh_above_[axis], above[axis]);
+      mergeInto(fresh_below_[axis], c.below[axis]);
+      mergeInto(fresh_above_[axis], c.above[axis]);
     }
+  }
+
+  // The events of references in the order of their triangles, sorted.
+  static EventLists eventsOf(const std::vector<KdReference>& references) {
+    EventLists events;
+    for (auto& list : events) list = EventList(2 * references.size());
+    for (const KdReference& r : references) addEvents(r.triangle, r.bounds, events);
+    for (auto& list : events) list.sortFromTriangleOrder();
+    return events;
+  }
+
+  // The binned SAH: each reference's box counted where it begins and where
+  // it ends among kBins bins per axis over the node's box, and the cost of
+  // a split at each boundary between bins, with the triangles beginning in
+  // the bins before it below and those ending in the bins after it above.
+  // A triangle ending exactly at a boundary counts on both sides, which
+  // errs towards the cost of the split, never below it.
+  Split bestBinnedSplit(const std::vector<KdReference>& references, const Bounds3& box, std::size_t count) {
+    Split best;
+    if (!(box.surfaceArea() > 0)) return best;
+    Vec3 scale;
+    for (int axis = 0; axis < 3; ++axis) {
+      const float extent = box.hi[axis] - box.lo[axis];
+      scale[axis] = extent > 0 ? kBins / extent : 0;
+    }
+    // One pass over the references for all three axes.
+    bins_.assign(6 * kBins, 0);
+    std::uint32_t* begins = bins_.data();          // kBins per axis
+    std::uint32_t* ends = bins_.data() + 3 * kBins;
+    const auto bin = [&](float x, int axis) {
+      const float b = std::min(std::max((x - box.lo[axis]) * scale[axis], 0.0f), float(kBins - 1));
+      return axis * kBins + static_cast<std::size_t>(b);
+    };
+    for (const KdReference& r : references) {
+      for (int axis = 0; axis < 3; ++axis) {
+        ++begins[bin(r.bounds.lo[axis], axis)];
+        ++ends[bin(r.bounds.hi[axis], axis)];
+      }
+    }
+    for (int axis = 0; axis < 3; ++axis) {
+      if (!(scale[axis] > 0)) continue;
+      const float lo = box.lo[axis], extent = box.hi[axis] - box.lo[axis];
+      const SplitCost cost(options_, box, axis, count);
+      std::size_t below = 0, above = count;
+      for (std::size_t k = 1; k < kBins; ++k) {
+        below += begins[axis * kBins + k - 1];
+        above -= ends[axis * kBins + k - 1];
+        const float position = lo + extent * static_cast<float>(k) / kBins;
+        if (!(lo < position && position < box.hi[axis])) continue;
+        const float c = cost(position, below, above);
+        if (c < best.cost) best = {axis, position, true, c, below, above};
+      }
+    }
+    return best;
+  }
+
+  // Sorts the references between the children by their bounds, as
+  // classify() does their events (a triangle lying in the plane goes
+  // below); straddlers stay here (straddle=node) or go to both children
+  // with their parts in each cell. Each child's references keep their
+  // order.
+  void partition(const std::vector<KdReference>& references, const Split& split,
+                 Children<std::vector<KdReference>>& c, std::vector<KdReference>& here) const {
+    const int axis = split.axis;
+    c.below.reserve(split.below);  // the bins' counts: about as many as will come
+    c.above.reserve(split.above);
+    for (const KdReference& r : references) {
+      if (r.bounds.hi[axis] <= split.position) {
+        c.below.push_back(r);
+      } else if (r.bounds.lo[axis] >= split.position) {
+        c.above.push_back(r);
+      } else if (options_.straddle == StraddlePolicy::node) {
+        here.push_back(r);
+      } else {
+        const Bounds3 b = boundsInCell(soup_, r.triangle, r.bounds, c.below_cell, options_.straddle);
+        if (!b.isEmpty()) c.below.push_back({r.triangle, b});
+        const Bounds3 a = boundsInCell(soup_, r.triangle, r.bounds, c.above_cell, options_.straddle);
+        if (!a.isEmpty()) c.above.push_back({r.triangle, a});
+      }
+    }
+    c.below_count = c.below.size();
+    c.above_count = c.above.size();
   }
 
   // Sorts the fresh events and merges them into the sorted list in place,
@@ -455,6 +586,7 @@ private:
   unsigned depth_limit_;
   unsigned fork_levels_;
   std::vector<Side> side_;  // per triangle, valid for the node being split
+  std::vector<std::uint32_t> bins_;  // the binned SAH's counts, reused node after node
   std::vector<Position> positions_;  // the sweep's positions on one axis, reused axis after axis
   std::array<std::vector<Event>, 3> fresh_below_, fresh_above_;  // the straddlers' new events, reused node after node
 };
