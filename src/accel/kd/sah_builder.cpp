@@ -114,8 +114,8 @@ constexpr unsigned kCostlySplits = 6;
 // handing them to another costs more than it saves.
 constexpr std::size_t kParallelTriangles = 4096;
 
-// Bins per axis of the binned SAH (KdTreeOptions::binned_above).
-constexpr std::size_t kBins = 1024;
+// Bins per axis of the binned SAH (KdTreeOptions::binned_above), at most.
+constexpr std::size_t kMaxBins = 1024;
 
 class SahBuilder {
 public:
@@ -494,42 +494,51 @@ private:
   }
 
   // The binned SAH: each reference's box counted where it begins and where
-  // it ends among kBins bins per axis over the node's box, and the cost of
-  // a split at each boundary between bins, with the triangles beginning in
+  // it ends among bins per axis over the node's box, and the cost of a
+  // split at each boundary between bins, with the triangles beginning in
   // the bins before it below and those ending in the bins after it above.
   // A triangle ending exactly at a boundary counts on both sides, which
-  // errs towards the cost of the split, never below it.
+  // errs towards the cost of the split, never below it. A node has a bin
+  // for every two references, at most kMaxBins: costing the boundaries
+  // should not take longer than counting the references.
   Split bestBinnedSplit(const std::vector<KdReference>& references, const Bounds3& box, std::size_t count) {
     Split best;
     if (!(box.surfaceArea() > 0)) return best;
+    const std::size_t bins = std::min(kMaxBins, std::max<std::size_t>(count / 2, 2));
     Vec3 scale;
     for (int axis = 0; axis < 3; ++axis) {
       const float extent = box.hi[axis] - box.lo[axis];
-      scale[axis] = extent > 0 ? kBins / extent : 0;
+      scale[axis] = extent > 0 ? static_cast<float>(bins) / extent : 0;
     }
-    // One pass over the references for all three axes.
-    bins_.assign(6 * kBins, 0);
-    std::uint32_t* begins = bins_.data();          // kBins per axis
-    std::uint32_t* ends = bins_.data() + 3 * kBins;
+    // One pass over the references for all three axes, counted alternately
+    // in two copies: neighbouring triangles mostly fall into the same bins,
+    // and one copy would make each count wait for the one before.
+    bins_.assign(12 * bins, 0);
     const auto bin = [&](float x, int axis) {
-      const float b = std::min(std::max((x - box.lo[axis]) * scale[axis], 0.0f), float(kBins - 1));
-      return axis * kBins + static_cast<std::size_t>(b);
+      const float b = std::min(std::max((x - box.lo[axis]) * scale[axis], 0.0f), static_cast<float>(bins - 1));
+      return axis * bins + static_cast<std::size_t>(b);
     };
-    for (const KdReference& r : references) {
+    for (std::size_t i = 0; i < references.size(); ++i) {
+      std::uint32_t* begins = bins_.data() + (i & 1) * 6 * bins;
+      std::uint32_t* ends = begins + 3 * bins;
+      const Bounds3& b = references[i].bounds;
       for (int axis = 0; axis < 3; ++axis) {
-        ++begins[bin(r.bounds.lo[axis], axis)];
-        ++ends[bin(r.bounds.hi[axis], axis)];
+        ++begins[bin(b.lo[axis], axis)];
+        ++ends[bin(b.hi[axis], axis)];
       }
     }
+    for (std::size_t k = 0; k < 6 * bins; ++k) bins_[k] += bins_[6 * bins + k];
+    const std::uint32_t* begins = bins_.data();
+    const std::uint32_t* ends = bins_.data() + 3 * bins;
     for (int axis = 0; axis < 3; ++axis) {
       if (!(scale[axis] > 0)) continue;
       const float lo = box.lo[axis], extent = box.hi[axis] - box.lo[axis];
       const SplitCost cost(options_, box, axis, count);
       std::size_t below = 0, above = count;
-      for (std::size_t k = 1; k < kBins; ++k) {
-        below += begins[axis * kBins + k - 1];
-        above -= ends[axis * kBins + k - 1];
-        const float position = lo + extent * static_cast<float>(k) / kBins;
+      for (std::size_t k = 1; k < bins; ++k) {
+        below += begins[axis * bins + k - 1];
+        above -= ends[axis * bins + k - 1];
+        const float position = lo + extent * static_cast<float>(k) / static_cast<float>(bins);
         if (!(lo < position && position < box.hi[axis])) continue;
         const float c = cost(position, below, above);
         if (c < best.cost) best = {axis, position, true, c, below, above};
