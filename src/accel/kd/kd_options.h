@@ -77,12 +77,22 @@ struct KdTreeOptions {
 
   bool usesMailbox() const { return straddle != StraddlePolicy::node; }
 
-  // The tests a leaf of this many triangles costs: one per block with leaf
-  // blocks. (A shift, not a division: the SAH's sweep asks at every event.)
-  float leafTests(std::size_t triangles) const {
+  // How a leaf's triangles count as tests: one per block with leaf blocks
+  // (a shift, not a division, and no branch: the SAH's sweep asks at every
+  // position, several positions at once).
+  struct LeafTestCount {
+    unsigned round_up = 0, shift = 0;
+    template <typename Count>
+    float operator()(Count triangles) const {
+      return static_cast<float>((triangles + static_cast<Count>(round_up)) >> shift);
+    }
+  };
+  LeafTestCount leafTestCount() const {
     const unsigned w = leaf_block_width;
-    return static_cast<float>(w > 0 ? (triangles + w - 1) >> __builtin_ctz(w) : triangles);
+    return w > 0 ? LeafTestCount{w - 1, static_cast<unsigned>(__builtin_ctz(w))} : LeafTestCount{};
   }
+  // The tests a leaf of this many triangles costs.
+  float leafTests(std::size_t triangles) const { return leafTestCount()(triangles); }
 };
 
 // The assignment's tree, exactly.

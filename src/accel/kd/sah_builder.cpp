@@ -63,7 +63,10 @@ struct Split {
 class SplitCost {
 public:
   SplitCost(const KdTreeOptions& options, const Bounds3& box, int axis, std::size_t count)
-      : options_(options), lo_(box.lo[axis]), hi_(box.hi[axis]), count_(count) {
+      : lo_(box.lo[axis]), hi_(box.hi[axis]), count_(static_cast<std::int32_t>(count)),
+        straddlers_stay_(options.straddle == StraddlePolicy::node ? ~0 : 0), empty_bonus_(1 - options.empty_bonus),
+        traversal_cost_(options.traversal_cost), intersection_cost_(options.intersection_cost),
+        leaf_tests_(options.leafTestCount()) {
     // A child's area is 2 (d1 d2 + length (d1 + d2)), d1 and d2 the extents
     // across the axis.
     const Vec3 extent = box.extent();
@@ -73,26 +76,33 @@ public:
     inverse_area_ = 1 / box.surfaceArea();
   }
 
-  float operator()(float position, std::size_t below, std::size_t above) const {
+  // Counts as 32-bit integers (the build takes fewer than 2^30 triangles),
+  // which SIMD converts to floats, so that a sweep's positions are costed
+  // several at once.
+  float operator()(float position, std::int32_t below, std::int32_t above) const {
     const float p_below = 2 * (across_ + (position - lo_) * around_) * inverse_area_;
     const float p_above = 2 * (across_ + (hi_ - position) * around_) * inverse_area_;
-    float tests;
-    if (options_.straddle == StraddlePolicy::node) {
-      // Straddlers stay here and are tested whenever the node is visited.
-      const std::size_t straddling = below + above - count_;
-      tests = static_cast<float>(straddling) + p_below * options_.leafTests(below - straddling) +
-              p_above * options_.leafTests(above - straddling);
-    } else {
-      tests = p_below * options_.leafTests(below) + p_above * options_.leafTests(above);
-    }
-    float bonus = ((below == 0) | (above == 0)) ? 1 - options_.empty_bonus : 1;
-    return bonus * (options_.traversal_cost + options_.intersection_cost * tests);
+    // With straddle=node the straddlers stay here and are tested whenever
+    // the node is visited; otherwise they count on both sides.
+    const std::int32_t straddling = (below + above - count_) & straddlers_stay_;
+    const float tests = static_cast<float>(straddling) + p_below * leaf_tests_(below - straddling) +
+                        p_above * leaf_tests_(above - straddling);
+    const float bonus = ((below == 0) | (above == 0)) ? empty_bonus_ : 1.0f;
+    return bonus * (traversal_cost_ + intersection_cost_ * tests);
+  }
+  float operator()(float position, std::size_t below, std::size_t above) const {
+    return (*this)(position, static_cast<std::int32_t>(below), static_cast<std::int32_t>(above));
   }
 
 private:
-  const KdTreeOptions& options_;
+  // The options' figures, copied: held by value, the sweep's stores into
+  // its cost array cannot alias them, which would keep its loop from SIMD.
   float lo_, hi_;
-  std::size_t count_;
+  std::int32_t count_;
+  std::int32_t straddlers_stay_;  // all bits with straddle=node, else none (a mask, not a branch)
+  float empty_bonus_;  // the factor for a split cutting off empty space
+  float traversal_cost_, intersection_cost_;
+  KdTreeOptions::LeafTestCount leaf_tests_;
   float across_, around_, inverse_area_;
 };
 
@@ -324,8 +334,9 @@ private:
   // the events fall, and the counts are plain running sums.
   std::size_t tallyPositions(const EventList& list) {
     const std::size_t n = list.size();
-    if (positions_.size() < n + 1) positions_.resize(n + 1);
-    Position* out = positions_.data();
+    if (positions_.size() < n + 2) positions_.resize(n + 2);
+    positions_[0] = {0, 0, 0, 0};  // the counts before the first position
+    Position* out = positions_.data() + 1;
     std::uint32_t started = 0, planar = 0, ended = 0;
     for (std::size_t i = 0; i < n; ++i) {
       const std::uint32_t key = list[i].positionKey();
@@ -336,48 +347,74 @@ private:
       *out = {key, started, planar, ended};
       out += (i + 1 == n) | (list[i + 1 < n ? i + 1 : i].positionKey() != key);
     }
-    return static_cast<std::size_t>(out - positions_.data());
+    return static_cast<std::size_t>(out - (positions_.data() + 1));
+  }
+
+  // The costs of a split at position k (positions_[k + 1]) with the
+  // triangles lying in it below and above. Below a position's plane lie
+  // the triangles started before it, above it those not ended at it.
+  struct PlaneCosts {
+    float planar_below, planar_above;
+  };
+  static PlaneCosts planeCosts(const SplitCost& cost, const Position* p, std::size_t k, std::int32_t count) {
+    const Position& here = p[k + 1];
+    const Position& before = p[k];
+    const float position = Event::positionOf(here.key);
+    const auto below = static_cast<std::int32_t>(before.started);
+    const auto planar = static_cast<std::int32_t>(here.planar - before.planar);
+    const auto above = count - static_cast<std::int32_t>(here.ended);
+    return {cost(position, below + planar, above), cost(position, below, above + planar)};
   }
 
   // The sweep's second pass: the cost of a split at each position inside
-  // the box, with the triangles lying in it on either side; keeps the
-  // cheapest in best. Below a position's plane lie the triangles started
-  // before it, above it those not ended at it.
-  void sweep(std::size_t positions, const Bounds3& box, int axis, std::size_t count, Split& best) const {
+  // the box (a run of them, the positions being in order), with the
+  // triangles lying in it on whichever side costs less, worked out for all
+  // in one loop that the compiler turns into SIMD; then the cheapest, the
+  // first of equals, replaces best if cheaper.
+  void sweep(std::size_t positions, const Bounds3& box, int axis, std::size_t count, Split& best) {
     const SplitCost cost(options_, box, axis, count);
+    const Position* p = positions_.data();
     const std::uint32_t lo = Event::keyOf(box.lo[axis]), hi = Event::keyOf(box.hi[axis]);
-    std::size_t started_before = 0, planar_before = 0;
-    for (std::size_t k = 0; k < positions; ++k) {
-      const Position& p = positions_[k];
-      const std::size_t below = started_before, planar = p.planar - planar_before, above = count - p.ended;
-      started_before = p.started;
-      planar_before = p.planar;
-      if (!(lo < p.key && p.key < hi)) continue;
-      const float position = Event::positionOf(p.key);
-      const float planar_below = cost(position, below + planar, above);
-      const float planar_above = planar == 0 ? planar_below : cost(position, below, above + planar);
-      const float c = std::min(planar_below, planar_above);
-      if (c < best.cost) {
-        const bool below_side = planar_below <= planar_above;
-        best = {axis, position, below_side, c, below + (below_side ? planar : 0), above + (below_side ? 0 : planar)};
+    std::size_t first = 0, end = positions;
+    while (first < end && !(lo < p[first + 1].key)) ++first;
+    while (end > first && !(p[end].key < hi)) --end;
+    if (costs_.size() < positions) costs_.resize(positions);
+    float* costs = costs_.data();
+    const auto n = static_cast<std::int32_t>(count);
+    for (std::size_t k = first; k < end; ++k) {
+      const PlaneCosts c = planeCosts(cost, p, k, n);
+      costs[k] = std::min(c.planar_below, c.planar_above);
+    }
+    std::size_t cheapest = end;
+    float cheapest_cost = best.cost;
+    for (std::size_t k = first; k < end; ++k) {
+      if (costs[k] < cheapest_cost) {
+        cheapest_cost = costs[k];
+        cheapest = k;
       }
     }
+    if (cheapest == end) return;
+    const PlaneCosts c = planeCosts(cost, p, cheapest, n);
+    const std::size_t below = p[cheapest].started, planar = p[cheapest + 1].planar - p[cheapest].planar,
+                      above = count - p[cheapest + 1].ended;
+    const bool below_side = c.planar_below <= c.planar_above;
+    best = {axis, Event::positionOf(p[cheapest + 1].key), below_side, cheapest_cost,
+            below + (below_side ? planar : 0), above + (below_side ? 0 : planar)};
   }
 
   // The counts of a split at the middle key, from the last position up to
   // it: below, the triangles starting before the middle or lying in it;
   // above, those ending or lying beyond it.
   MiddleCounts middleCounts(std::size_t positions, std::uint32_t middle, std::size_t count) const {
-    const Position* first = positions_.data();
+    const Position* first = positions_.data() + 1;
     const Position* after = std::upper_bound(first, first + positions, middle,
                                              [](std::uint32_t key, const Position& p) { return key < p.key; });
     if (after == first) return {0, count};
     const Position& last = after[-1];
     if (last.key != middle) return {last.started, count - last.ended};
     // Those starting at the middle are not below it; those lying in it are.
-    const std::size_t started_before = after - first >= 2 ? after[-2].started : 0;
-    const std::size_t planar_before = after - first >= 2 ? after[-2].planar : 0;
-    return {started_before + (last.planar - planar_before), count - last.ended};
+    const Position& before = after[-2];  // positions_[0] before the first
+    return {before.started + (last.planar - before.planar), count - last.ended};
   }
 
   // Event planes lie where the triangles' (clipped) boxes begin and end. In
@@ -596,7 +633,8 @@ private:
   unsigned fork_levels_;
   std::vector<Side> side_;  // per triangle, valid for the node being split
   std::vector<std::uint32_t> bins_;  // the binned SAH's counts, reused node after node
-  std::vector<Position> positions_;  // the sweep's positions on one axis, reused axis after axis
+  std::vector<Position> positions_;  // the sweep's positions on one axis, from [1]; [0] holds zero counts
+  std::vector<float> costs_;         // and the cost of a split at each
   std::array<std::vector<Event>, 3> fresh_below_, fresh_above_;  // the straddlers' new events, reused node after node
 };
 

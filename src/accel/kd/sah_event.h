@@ -33,7 +33,9 @@ public:
   static std::uint32_t keyOf(float position) { return monotonic(position); }
   // The position of a key (the inverse of keyOf).
   static float positionOf(std::uint32_t key) {
-    const std::uint32_t bits = (key & 0x80000000u) ? key & 0x7fffffffu : ~key;
+    // Keys with the top bit were positive (clear it), the others negative
+    // (flip all bits); without a branch, for the sweep's SIMD loop.
+    const std::uint32_t bits = key ^ (((key >> 31) - 1u) | 0x80000000u);
     float x;
     std::memcpy(&x, &bits, sizeof x);
     return x;
