@@ -2,6 +2,7 @@
 
 #include "scene/teapot.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -51,12 +52,10 @@ std::vector<KdTreeOptions> allKdVariants() {
   KdTreeOptions binned = quickest;
   binned.binned_above = 64;
   variants.push_back(binned);
-  KdTreeOptions binned_node;
-  binned_node.split = SplitMethod::sah;
-  binned_node.straddle = StraddlePolicy::node;
-  binned_node.bounds = ChildBounds::tight;
-  binned_node.traversal = Traversal::recursive;
-  binned_node.leaf_size = 1;
+  KdTreeOptions binned_node = *std::find_if(variants.begin(), variants.end(), [](const KdTreeOptions& o) {
+    return o.split == SplitMethod::sah && o.straddle == StraddlePolicy::node && o.bounds == ChildBounds::tight &&
+           o.traversal == Traversal::recursive;
+  });
   binned_node.binned_above = 64;
   variants.push_back(binned_node);
   return variants;

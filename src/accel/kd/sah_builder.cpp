@@ -208,7 +208,7 @@ private:
     }
     std::uint32_t node = writer_.addNode(box);
     Split split;
-    if (lineage.depth < depth_limit_) split = bestBinnedSplit(references, box, count);
+    if (count >= options_.leaf_size && lineage.depth < depth_limit_) split = bestBinnedSplit(references, box, count);
     if (!worthSplitting(split, count, lineage)) {
       writer_.makeLeaf(node, references, lineage.depth);
       return;
