@@ -116,9 +116,9 @@ void withEngineTest(const std::string& test, F f) {
 // The engine's three ways of tracing the image with the test: single rays,
 // packets of four and of eight.
 template <typename Test>
-void addEngineMeasurements(const KdAccelerator& engine, const Camera& camera, const CourseLighting& lighting, int size,
-                           int threads, std::vector<Measurement>& measurements) {
-  const double build = engine.tree().build_seconds;
+void addEngineMeasurements(const KdAccelerator& engine, double build, const Camera& camera,
+                           const CourseLighting& lighting, int size, int threads,
+                           std::vector<Measurement>& measurements) {
   measurements.push_back({"kdtrace", "single", threads, build, [&, size, threads] {
                             return traceImage(camera, lighting, size, size, threads, [&] {
                               return SingleRayWorker<EngineQueries<KdAccelerator, Test>>{EngineQueries<KdAccelerator, Test>(engine)};
@@ -143,33 +143,52 @@ nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments&
   const TriangleSoup soup(scene.mesh);
   std::cerr << "bench: " << scene.name << ", " << scene.mesh.triangles.size() << " triangles: building\n";
   // A tree per thread count, built with that many threads (the trees are
-  // the same; the build times are not).
-  std::vector<std::unique_ptr<KdAccelerator>> engines;
+  // the same; the build times are not). Each system builds as many times
+  // as it traces images, the systems taking turns, and the median build is
+  // reported: this machine's speed drifts, and one build is one sample of
+  // the drift. The last build of each is traced.
+  const std::size_t counts = a.threads.size();
+  std::vector<std::unique_ptr<KdAccelerator>> engines(counts);
+  std::vector<std::vector<double>> engine_builds(counts);
+#ifdef KDTRACE_HAVE_EMBREE
+  std::vector<std::unique_ptr<EmbreeScene>> embree(counts);
+  std::vector<std::vector<double>> embree_builds(counts);
+#endif
+  for (int run = 0; run < a.runs; ++run) {
+    for (std::size_t i = 0; i < counts; ++i) {
+      KdTreeOptions options = a.choice.kd;
+      options.build_threads = static_cast<unsigned>(a.threads[i]);
+      engines[i] = std::make_unique<KdAccelerator>(soup, buildKdTree(soup, options));
+      engine_builds[i].push_back(engines[i]->tree().build_seconds);
+#ifdef KDTRACE_HAVE_EMBREE
+      embree[i] = std::make_unique<EmbreeScene>(scene.mesh, a.threads[i]);
+      embree_builds[i].push_back(embree[i]->buildSeconds());
+#endif
+    }
+  }
   std::vector<Measurement> measurements;
-  for (int t : a.threads) {
-    KdTreeOptions options = a.choice.kd;
-    options.build_threads = static_cast<unsigned>(t);
-    engines.push_back(std::make_unique<KdAccelerator>(soup, buildKdTree(soup, options)));
-    const KdAccelerator& engine = *engines.back();
+  for (std::size_t i = 0; i < counts; ++i) {
+    const KdAccelerator& engine = *engines[i];
+    const int t = a.threads[i];
     withEngineTest(a.test, [&](auto test) {
-      addEngineMeasurements<decltype(test)>(engine, camera, lighting, size, t, measurements);
+      addEngineMeasurements<decltype(test)>(engine, median(engine_builds[i]), camera, lighting, size, t, measurements);
     });
   }
   const KdTree& tree = engines.front()->tree();
 #ifdef KDTRACE_HAVE_EMBREE
-  std::vector<std::unique_ptr<EmbreeScene>> embree;
-  for (int t : a.threads) {
-    embree.push_back(std::make_unique<EmbreeScene>(scene.mesh, t));
-    const EmbreeScene& e = *embree.back();
-    measurements.push_back({"embree", "single", t, e.buildSeconds(), [&, t] {
+  for (std::size_t i = 0; i < counts; ++i) {
+    const EmbreeScene& e = *embree[i];
+    const int t = a.threads[i];
+    const double build = median(embree_builds[i]);
+    measurements.push_back({"embree", "single", t, build, [&, t] {
                               return traceImage(camera, lighting, size, size, t, [&] {
                                 return SingleRayWorker<EmbreeSingleQueries>{EmbreeSingleQueries(e)};
                               });
                             }});
-    measurements.push_back({"embree", "packet4", t, e.buildSeconds(), [&, t] {
+    measurements.push_back({"embree", "packet4", t, build, [&, t] {
                               return traceImage(camera, lighting, size, size, t, [&] { return EmbreePacketWorker<4>(e); });
                             }});
-    measurements.push_back({"embree", "packet8", t, e.buildSeconds(), [&, t] {
+    measurements.push_back({"embree", "packet8", t, build, [&, t] {
                               return traceImage(camera, lighting, size, size, t, [&] { return EmbreePacketWorker<8>(e); });
                             }});
   }
