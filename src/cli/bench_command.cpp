@@ -146,7 +146,10 @@ nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments&
   // the same; the build times are not). Each system builds as many times
   // as it traces images, the systems taking turns, and the median build is
   // reported: this machine's speed drifts, and one build is one sample of
-  // the drift. The last build of each is traced.
+  // the drift. The last build of each is traced. All builds with one
+  // thread count come before those with the next: Embree's task scheduler
+  // keeps the threads a device has started, so a one-thread device made
+  // after a two-thread one builds with two.
   const std::size_t counts = a.threads.size();
   std::vector<std::unique_ptr<KdAccelerator>> engines(counts);
   std::vector<std::vector<double>> engine_builds(counts);
@@ -154,8 +157,8 @@ nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments&
   std::vector<std::unique_ptr<EmbreeScene>> embree(counts);
   std::vector<std::vector<double>> embree_builds(counts);
 #endif
-  for (int run = 0; run < a.runs; ++run) {
-    for (std::size_t i = 0; i < counts; ++i) {
+  for (std::size_t i = 0; i < counts; ++i) {
+    for (int run = 0; run < a.runs; ++run) {
       KdTreeOptions options = a.choice.kd;
       options.build_threads = static_cast<unsigned>(a.threads[i]);
       engines[i] = std::make_unique<KdAccelerator>(soup, buildKdTree(soup, options));
