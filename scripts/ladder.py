@@ -41,16 +41,20 @@ STEPS = [
 # gains from tests made for SIMD: fast without its refinement beyond the
 # greedy SAH and with a larger empty bonus, then with Möller-Trumbore's
 # test, then with leaves as blocks of four and eight triangles tested at
-# once, then with the SAH costing a block's test as one traversal step:
-# the last is the benchmark's quickest tree.
+# once, then with the SAH costing a block's test as one traversal step,
+# then with the upper levels binned for a quicker build: the last is the
+# benchmark's tree.
 QUICKEST = ["--accel", "fast", "--termination-factor", "1", "--extra-depth", "0", "--empty-bonus", "0.3"]
 TRADE_OFFS = [
     ("greedy: fast, termination factor 1, no extra depth, empty bonus 0.3", QUICKEST),
     ("+ Möller-Trumbore test", QUICKEST + ["--test", "moller-trumbore"]),
     ("+ leaf blocks of 4 (SSE)", QUICKEST + ["--test", "moller-trumbore", "--leaf-blocks", "4"]),
     ("+ leaf blocks of 8 (AVX)", QUICKEST + ["--test", "moller-trumbore", "--leaf-blocks", "8"]),
-    ("+ a block's test costed as one step: quickest (bench)",
+    ("+ a block's test costed as one step: quickest",
      QUICKEST + ["--test", "moller-trumbore", "--leaf-blocks", "8", "--intersection-cost", "1"]),
+    ("+ nodes of 1024 triangles or more binned (bench)",
+     QUICKEST + ["--test", "moller-trumbore", "--leaf-blocks", "8", "--intersection-cost", "1",
+                 "--binned-above", "1024"]),
 ]
 
 
