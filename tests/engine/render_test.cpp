@@ -37,6 +37,10 @@ std::vector<AcceleratorChoice> ladder() {
   add("+ leaf blocks of 4", quickest);
   quickest.leaf_block_width = 8;
   add("+ leaf blocks of 8", quickest);
+  quickest.intersection_cost = 1;
+  add("+ a block's test as one step", quickest);
+  quickest.binned_above = 1024;
+  add("+ upper levels binned (the bench's tree)", quickest);
   return choices;
 }
 
