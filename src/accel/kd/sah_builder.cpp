@@ -552,8 +552,11 @@ private:
     // and one copy would make each count wait for the one before.
     bins_.assign(12 * bins, 0);
     const auto bin = [&](float x, int axis) {
-      const float b = std::min(std::max((x - box.lo[axis]) * scale[axis], 0.0f), static_cast<float>(bins - 1));
-      return axis * bins + static_cast<std::size_t>(b);
+      // Clamped so that rounding, and NaN from an extent beyond the float
+      // range, stay in the bins.
+      const float b = (x - box.lo[axis]) * scale[axis];
+      const float clamped = b > 0 ? std::min(b, static_cast<float>(bins - 1)) : 0.0f;
+      return axis * bins + static_cast<std::size_t>(clamped);
     };
     for (std::size_t i = 0; i < references.size(); ++i) {
       std::uint32_t* begins = bins_.data() + (i & 1) * 6 * bins;
