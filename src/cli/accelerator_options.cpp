@@ -41,7 +41,8 @@ void addAcceleratorOptions(CLI::App& command, AcceleratorArguments& a) {
                      "0: none (the presets'; the bench's tree: 8)")
       ->check(CLI::IsMember({0, 4, 8}));
   command.add_option("--binned-above", a.binned_above,
-                     "SAH nodes of at least this many triangles split at the boundaries of 1024 bins per axis, "
+                     "SAH nodes of at least this many triangles split at the boundaries of bins (one for every two triangles, "
+                     "at most 1024 per axis), "
                      "not at every event: a quicker build (0: never, the presets'; the bench's tree: 1024)")
       ->check(CLI::Range(0, 1 << 30));
 }

@@ -64,8 +64,9 @@ struct KdTreeOptions {
   unsigned leaf_block_width = 0;
 
   // SAH nodes with at least this many references find their split among
-  // the boundaries of 1024 bins per axis over the node's box, rather than
-  // at every event (0: never). Binning a node takes one pass over its
+  // the boundaries of bins over the node's box (one bin for every two
+  // references, at most 1024 per axis), rather than at every event (0:
+  // never). Binning a node takes one pass over its
   // references and needs no sorted events: the events are made and sorted
   // only for the subtrees below the threshold. Binned planes lie within a
   // bin of the exact ones, which matters little in nodes this large.
