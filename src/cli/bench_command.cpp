@@ -146,7 +146,11 @@ nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments&
   // the same; the build times are not). Each system builds as many times
   // as it traces images, the systems taking turns, and the median build is
   // reported: this machine's speed drifts, and one build is one sample of
-  // the drift. The last build of each is traced. All builds with one
+  // the drift. The last build of each is traced. A build runs while the
+  // one before it still holds its memory, so that each builds into fresh
+  // pages as a program's first build does (Embree's 1.6 M teapot builds in
+  // 0.6 s rather than 1.0 into memory just freed, kdtrace's in about the
+  // same time either way). All builds with one
   // thread count come before those with the next: Embree's task scheduler
   // keeps the threads a device has started, so a one-thread device made
   // after a two-thread one builds with two.
