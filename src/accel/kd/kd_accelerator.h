@@ -18,6 +18,7 @@
 #include "geometry/moller_trumbore_test.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <type_traits>
 
@@ -48,6 +49,27 @@ public:
   }
 
 private:
+  // The ray by axis, as the cell traversal reads it: a component is then
+  // one load, where Vec3's operator[] branches on the axis (a branch the
+  // split axes, varying from node to node, defeat).
+  struct AxisRay {
+    float origin[3];
+    // For the split planes' t: a product instead of a division.
+    float inverse_direction[3];
+    // Where the ray crosses a split plane from above to below: the
+    // direction's sign bit set, -0 included (its infinite inverse is
+    // negative too).
+    bool above_first[3];
+
+    explicit AxisRay(const Ray& ray) {
+      for (int axis = 0; axis < 3; ++axis) {
+        origin[axis] = ray.origin[axis];
+        inverse_direction[axis] = 1 / ray.direction[axis];
+        above_first[axis] = std::signbit(ray.direction[axis]);
+      }
+    }
+  };
+
   // The search state of one ray.
   template <typename Test>
   struct Search {
@@ -152,9 +174,7 @@ private:
   void visitBoxesOrCellsInOrder(const Ray& ray, Search<Test>& search, Hit& nearest,
                                 QueryContext<Counting>& context) const {
     TraversalEntry current{0, 0, 0};
-    // For the split planes' t: a product instead of a division.
-    const Vec3& d = ray.direction;
-    const Vec3 inverse_direction = Tight ? Vec3() : Vec3(1 / d.x, 1 / d.y, 1 / d.z);
+    const AxisRay axis_ray(ray);
     if (!tree_.boxes[0].intersect(ray, search.t_max, current.t_enter, current.t_exit)) return;
     TraversalEntry* const stack = context.stack.data();
     const KdNode* const nodes = tree_.nodes.data();
@@ -174,7 +194,7 @@ private:
         }
         TraversalEntry far;
         int next = Tight ? chooseByBoxes(node, current, ray, search.t_max, far)
-                         : chooseBySplit(node, current, ray, inverse_direction, far);
+                         : chooseBySplit(node, current, axis_ray, far);
         // Empty leaves, which the SAH makes to cut off empty space, are
         // neither visited nor pushed.
         if (next == 2 && nodes[far.node].isEmptyLeaf()) next = 1;
@@ -208,45 +228,34 @@ private:
 
   // Cells: the split plane cuts the ray's interval. Returns how many
   // children to visit (0, 1, or 2 with far to be pushed) and moves current
-  // to the first of them. Within a relative slack of the plane both are
-  // visited, so rounding never skips a cell the ray touches. Always inlined:
-  // called as a function, current and far would live in memory.
-  [[gnu::always_inline]] int chooseBySplit(const KdNode& node, TraversalEntry& current, const Ray& ray,
-                                           const Vec3& inverse_direction, TraversalEntry& far) const {
+  // to the first of them: the child the ray's direction leaves the plane
+  // towards last, that is, the one it meets first. A plane beyond the
+  // interval leaves the ray in the first child, one before it in the
+  // second; within a relative slack of the interval's ends both are
+  // visited, so that rounding never skips a cell the ray touches.
+  // A zero direction component gives an infinite t_split, on the side the
+  // ray stays on, or, for a ray running in the plane, NaN: neither test
+  // holds, and both children are visited over the whole interval (the
+  // clamps below take NaN to the interval's ends). Always inlined: called
+  // as a function, current and far would live in memory.
+  [[gnu::always_inline]] int chooseBySplit(const KdNode& node, TraversalEntry& current, const AxisRay& ray,
+                                           TraversalEntry& far) const {
     const int axis = node.axis();
-    const float origin = ray.origin[axis];
-    if (origin == node.split) return chooseFromPlane(node, current, ray.direction[axis], far);
-    // A zero direction component gives an infinite t_split, on the side
-    // the ray never reaches.
-    const float t_split = (node.split - origin) * inverse_direction[axis];
-    const bool below_first = origin < node.split;
-    const std::uint32_t near_child = below_first ? current.node + 1 : node.aboveChild();
-    const std::uint32_t far_child = below_first ? node.aboveChild() : current.node + 1;
-    if (t_split > current.t_exit * kSlabSlack || t_split < 0) {
-      current.node = near_child;
+    const float t_split = (node.split - ray.origin[axis]) * ray.inverse_direction[axis];
+    const std::uint32_t below = current.node + 1, above = node.aboveChild();
+    const bool below_first = !ray.above_first[axis];
+    const std::uint32_t first = below_first ? below : above;
+    const std::uint32_t second = below_first ? above : below;
+    if (t_split > current.t_exit * kSlabSlack) {
+      current.node = first;
       return 1;
     }
     if (t_split * kSlabSlack < current.t_enter) {
-      current.node = far_child;
+      current.node = second;
       return 1;
     }
-    far = {far_child, std::min(t_split, current.t_exit), current.t_exit};
-    current = {near_child, current.t_enter, std::max(t_split, current.t_enter)};
-    return 2;
-  }
-
-  // A ray starting on the split plane: it enters the side its direction
-  // points to at once (both, running in the plane), but a triangle lying in
-  // the plane (stored on one side) may hold its hit at t = 0.
-  static int chooseFromPlane(const KdNode& node, TraversalEntry& current, float direction, TraversalEntry& far) {
-    const std::uint32_t below = current.node + 1, above = node.aboveChild();
-    if (direction == 0) {
-      far = {above, current.t_enter, current.t_exit};
-      current.node = below;
-      return 2;
-    }
-    far = {direction < 0 ? above : below, current.t_enter, current.t_enter};
-    current.node = direction < 0 ? below : above;
+    far = {second, std::max(current.t_enter, std::min(t_split, current.t_exit)), current.t_exit};
+    current = {first, current.t_enter, std::min(current.t_exit, std::max(t_split, current.t_enter))};
     return 2;
   }
 
