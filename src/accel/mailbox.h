@@ -17,31 +17,36 @@ namespace kdtrace {
 
 class Mailbox {
 public:
-  // The stamps come zeroed from calloc: for a large mesh that is fresh pages
-  // from the system, zero until first touched, so a thread's mailbox costs
-  // nothing where its traversal never looks (the leaf blocks' test does
-  // not), rather than a pass over four bytes per triangle per thread.
-  explicit Mailbox(std::size_t triangles = 0)
-      : stamps_(static_cast<std::uint32_t*>(std::calloc(triangles, sizeof(std::uint32_t)))), size_(triangles) {
-    if (triangles > 0 && !stamps_) throw std::bad_alloc();
-  }
+  // The stamps are allocated on the first look, zeroed by calloc: a
+  // thread's mailbox then costs nothing where its traversal never looks
+  // (the leaf blocks' test does not). Allocating them up front would not
+  // do: after the first large block is freed glibc serves the next from
+  // its heap and clears it, four bytes per triangle per thread for every
+  // image, through the cache.
+  explicit Mailbox(std::size_t triangles = 0) : size_(triangles) {}
 
   // Starts a new ray: every triangle counts as unseen again.
   void nextRay() {
     if (++ray_ == 0) {  // the stamp wrapped around after 2^32 rays
-      if (size_ > 0) std::memset(stamps_.get(), 0, size_ * sizeof(std::uint32_t));
+      if (stamps_) std::memset(stamps_.get(), 0, size_ * sizeof(std::uint32_t));
       ray_ = 1;
     }
   }
 
   // True the first time the current ray meets the triangle.
   bool firstVisit(std::uint32_t triangle) {
+    if (!stamps_) allocate();
     if (stamps_.get()[triangle] == ray_) return false;
     stamps_.get()[triangle] = ray_;
     return true;
   }
 
 private:
+  [[gnu::cold, gnu::noinline]] void allocate() {
+    stamps_.reset(static_cast<std::uint32_t*>(std::calloc(size_, sizeof(std::uint32_t))));
+    if (!stamps_) throw std::bad_alloc();
+  }
+
   struct Free {
     void operator()(std::uint32_t* p) const { std::free(p); }
   };
