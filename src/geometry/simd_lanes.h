@@ -33,6 +33,8 @@ struct Lanes4 {
   friend Lanes4 greater(Lanes4 a, Lanes4 b) { return {_mm_cmpgt_ps(a.v, b.v)}; }
   friend Lanes4 greaterEqual(Lanes4 a, Lanes4 b) { return {_mm_cmpge_ps(a.v, b.v)}; }
   friend Lanes4 notLess(Lanes4 a, Lanes4 b) { return {_mm_cmpnlt_ps(a.v, b.v)}; }
+  // a where the mask is set, else b.
+  friend Lanes4 select(Lanes4 mask, Lanes4 a, Lanes4 b) { return {_mm_blendv_ps(b.v, a.v, mask.v)}; }
 };
 
 struct Lanes8 {
@@ -58,6 +60,7 @@ struct Lanes8 {
   friend Lanes8 greater(Lanes8 a, Lanes8 b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_GT_OQ)}; }
   friend Lanes8 greaterEqual(Lanes8 a, Lanes8 b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_GE_OQ)}; }
   friend Lanes8 notLess(Lanes8 a, Lanes8 b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_NLT_UQ)}; }
+  friend Lanes8 select(Lanes8 mask, Lanes8 a, Lanes8 b) { return {_mm256_blendv_ps(b.v, a.v, mask.v)}; }
 };
 
 }  // namespace kdtrace

@@ -67,21 +67,53 @@ private:
     return values;
   }
 
-  // One direction sign per axis for all active rays, none zero.
-  static bool coherent(const std::array<Ray, kWidth>& rays, const std::array<bool, kWidth>& active,
-                       std::array<bool, 3>& positive) {
-    bool first = true;
-    for (int i = 0; i < kWidth; ++i) {
-      if (!active[i]) continue;
-      for (int axis = 0; axis < 3; ++axis) {
-        float d = rays[i].direction[axis];
-        if (d == 0 || !std::isfinite(d)) return false;
-        if (first) positive[axis] = d > 0;
-        else if ((d > 0) != positive[axis]) return false;
-      }
-      first = false;
+  // One direction sign per axis for all active rays (active_lanes: a bit
+  // each), no component zero or beyond the float range.
+  static bool coherent(const RayPacket<Lanes>& ray, int active_lanes, std::array<bool, 3>& positive) {
+    const Lanes sign_bit = Lanes::broadcast(-0.0f), largest = Lanes::broadcast(std::numeric_limits<float>::max());
+    const Lanes direction[3] = {ray.dx, ray.dy, ray.dz};
+    for (int axis = 0; axis < 3; ++axis) {
+      const Lanes size = andNot(sign_bit, direction[axis]);
+      const int usable = (greater(size, Lanes::zero()) & lessEqual(size, largest)).mask();
+      const int negative = direction[axis].mask() & active_lanes;
+      if ((usable & active_lanes) != active_lanes || (negative != 0 && negative != active_lanes)) return false;
+      positive[axis] = negative == 0;
     }
-    return !first;
+    return true;
+  }
+
+  // Each lane's interval [t_enter, t_exit] in the scene's box, the slab
+  // test of Bounds3::intersect in the same operations (so the same bits as
+  // a single ray's: a division, not a product with the inverse, and its
+  // order of swap, max and min, which keep NaN out); empty (infinity,
+  // -infinity) for a lane that misses the box or is inactive. No direction
+  // component is zero here, so intersect's special case does not arise.
+  void clipToSceneBox(const RayPacket<Lanes>& ray, int active_lanes, const Lanes& t_max, Lanes& t_enter,
+                      Lanes& t_exit) const {
+    const Bounds3& box = tree_.boxes[0];
+    const Lanes origin[3] = {ray.ox, ray.oy, ray.oz}, direction[3] = {ray.dx, ray.dy, ray.dz};
+    const Lanes slack = Lanes::broadcast(kSlabSlack);
+    t_enter = Lanes::zero();
+    t_exit = t_max;
+    for (int axis = 0; axis < 3; ++axis) {
+      const Lanes t0 = (Lanes::broadcast(box.lo[axis]) - origin[axis]) / direction[axis];
+      const Lanes t1 = (Lanes::broadcast(box.hi[axis]) - origin[axis]) / direction[axis];
+      const Lanes swap = greater(t0, t1);
+      t_enter = max(select(swap, t1, t0), t_enter);
+      t_exit = min(select(swap, t0, t1) * slack, t_exit);
+    }
+    const int inside = lessEqual(t_enter, t_exit).mask() & active_lanes;
+    if (inside == (1 << kWidth) - 1) return;
+    alignas(32) float enter[kWidth], exit[kWidth];
+    t_enter.store(enter);
+    t_exit.store(exit);
+    for (int i = 0; i < kWidth; ++i) {
+      if (inside >> i & 1) continue;
+      enter[i] = std::numeric_limits<float>::infinity();
+      exit[i] = -std::numeric_limits<float>::infinity();
+    }
+    t_enter = Lanes::load(enter);
+    t_exit = Lanes::load(exit);
   }
 
   template <bool AnyHit>
@@ -99,29 +131,29 @@ private:
   void query(const std::array<Ray, kWidth>& rays, const std::array<bool, kWidth>& active,
              const std::array<float, kWidth>& t_max, std::array<bool, kWidth>& found,
              std::array<Hit, kWidth>& hits) {
-    std::array<bool, 3> positive;
-    if (!walksTree() || !coherent(rays, active, positive)) return singleRays<AnyHit>(rays, active, t_max, found, hits);
-    alignas(32) float ox[kWidth], oy[kWidth], oz[kWidth], dx[kWidth], dy[kWidth], dz[kWidth];
-    alignas(32) float enter[kWidth], exit[kWidth], best[kWidth];
+    if (!walksTree()) return singleRays<AnyHit>(rays, active, t_max, found, hits);
+    alignas(32) float ox[kWidth], oy[kWidth], oz[kWidth], dx[kWidth], dy[kWidth], dz[kWidth], best[kWidth];
+    int active_lanes = 0;
     for (int i = 0; i < kWidth; ++i) {
+      // An inactive lane repeats an active ray, so that every lane holds one.
       const Ray& r = rays[active[i] ? i : firstActive(active)];
       ox[i] = r.origin.x, oy[i] = r.origin.y, oz[i] = r.origin.z;
       dx[i] = r.direction.x, dy[i] = r.direction.y, dz[i] = r.direction.z;
       found[i] = active[i] ? false : found[i];
       best[i] = t_max[i];
-      // The root box per ray, as the single-ray traversal clips it.
-      if (!active[i] || !tree_.boxes[0].intersect(rays[i], t_max[i], enter[i], exit[i])) {
-        enter[i] = std::numeric_limits<float>::infinity();
-        exit[i] = -std::numeric_limits<float>::infinity();
-      }
+      active_lanes |= active[i] << i;
     }
     const RayPacket<Lanes> ray{Lanes::load(ox), Lanes::load(oy), Lanes::load(oz),
                                Lanes::load(dx), Lanes::load(dy), Lanes::load(dz)};
+    std::array<bool, 3> positive;
+    if (active_lanes == 0) return;
+    if (!coherent(ray, active_lanes, positive)) return singleRays<AnyHit>(rays, active, t_max, found, hits);
     const Lanes origin[3] = {ray.ox, ray.oy, ray.oz};
     const Lanes one = Lanes::broadcast(1);
     const Lanes inverse[3] = {one / ray.dx, one / ray.dy, one / ray.dz};
-    Lanes t_enter = Lanes::load(enter), t_exit = Lanes::load(exit);
     Lanes t_best = Lanes::load(best);
+    Lanes t_enter, t_exit;
+    clipToSceneBox(ray, active_lanes, t_best, t_enter, t_exit);
     std::uint32_t node = 0;
     std::size_t stack_size = 0;
     const Lanes slack = Lanes::broadcast(kSlabSlack);
