@@ -173,9 +173,12 @@ private:
   template <typename Test, bool AnyHit, bool Tight, bool InnerLists, bool Counting>
   void visitBoxesOrCellsInOrder(const Ray& ray, Search<Test>& search, Hit& nearest,
                                 QueryContext<Counting>& context) const {
-    TraversalEntry current{0, 0, 0};
     const AxisRay axis_ray(ray);
-    if (!tree_.boxes[0].intersect(ray, search.t_max, current.t_enter, current.t_exit)) return;
+    float t_enter, t_exit;
+    if (!tree_.boxes[0].intersect(ray, search.t_max, t_enter, t_exit)) return;
+    // Not clipped in place: the out-of-line test would take current's
+    // address, and current would then live in memory, not in registers.
+    TraversalEntry current{0, t_enter, t_exit};
     TraversalEntry* const stack = context.stack.data();
     const KdNode* const nodes = tree_.nodes.data();
     std::size_t stack_size = 0;
