@@ -231,16 +231,20 @@ private:
 
   // Cells: the split plane cuts the ray's interval. Returns how many
   // children to visit (0, 1, or 2 with far to be pushed) and moves current
-  // to the first of them: the child the ray's direction leaves the plane
-  // towards last, that is, the one it meets first. A plane beyond the
-  // interval leaves the ray in the first child, one before it in the
-  // second; within a relative slack of the interval's ends both are
-  // visited, so that rounding never skips a cell the ray touches.
-  // A zero direction component gives an infinite t_split, on the side the
-  // ray stays on, or, for a ray running in the plane, NaN: neither test
-  // holds, and both children are visited over the whole interval (the
-  // clamps below take NaN to the interval's ends). Always inlined: called
-  // as a function, current and far would live in memory.
+  // to the first of them. Crossing the plane, the ray meets the child its
+  // direction comes from first: below for a direction component with a
+  // clear sign bit, above for one with the bit set. A plane beyond the
+  // interval leaves the ray in that first child, a plane before it (or
+  // behind the origin) in the second; within a relative slack of the
+  // interval's ends both are visited, so that rounding never skips a cell
+  // the ray touches. A ray starting in the plane, its interval from 0,
+  // visits both, so that a triangle lying in the plane (stored on one
+  // side) is tested for its hit at t = 0. A zero direction component gives
+  // an infinite t_split, signed so that the ray stays in the child it
+  // starts in, or, for a ray running in the plane, NaN: neither test holds,
+  // and both children are visited over the whole interval (the clamps
+  // below take NaN to the interval's ends). Always inlined: called as a
+  // function, current and far would live in memory.
   [[gnu::always_inline]] int chooseBySplit(const KdNode& node, TraversalEntry& current, const AxisRay& ray,
                                            TraversalEntry& far) const {
     const int axis = node.axis();

@@ -145,8 +145,8 @@ private:
     }
     const RayPacket<Lanes> ray{Lanes::load(ox), Lanes::load(oy), Lanes::load(oz),
                                Lanes::load(dx), Lanes::load(dy), Lanes::load(dz)};
-    std::array<bool, 3> positive;
     if (active_lanes == 0) return;
+    std::array<bool, 3> positive;
     if (!coherent(ray, active_lanes, positive)) return singleRays<AnyHit>(rays, active, t_max, found, hits);
     const Lanes origin[3] = {ray.ox, ray.oy, ray.oz};
     const Lanes one = Lanes::broadcast(1);
