@@ -82,6 +82,13 @@ if(embree_FOUND)
   target_link_libraries(kdtrace PRIVATE embree)
   target_compile_definitions(kdtrace PRIVATE KDTRACE_HAVE_EMBREE)
 endif()
+# Valgrind's client requests, where its headers are installed: under
+# callgrind the bench then counts its traces alone (no-ops otherwise).
+include(CheckIncludeFileCXX)
+check_include_file_cxx(valgrind/callgrind.h KDTRACE_HAVE_CALLGRIND_H)
+if(KDTRACE_HAVE_CALLGRIND_H)
+  target_compile_definitions(kdtrace PRIVATE KDTRACE_HAVE_CALLGRIND)
+endif()
 
 add_subdirectory(classic)
 

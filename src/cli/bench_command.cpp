@@ -17,9 +17,13 @@
 #ifdef KDTRACE_HAVE_EMBREE
 #include "bench/embree_scene.h"
 #endif
+#ifdef KDTRACE_HAVE_CALLGRIND
+#include <valgrind/callgrind.h>
+#endif
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <stdexcept>
@@ -57,6 +61,8 @@ AcceleratorArguments quickestTrace() {
 
 struct BenchArguments {
   std::vector<std::string> scenes = {"teapot", "teapot-100k", "teapot-1.6m", "dragon"};
+  std::vector<std::string> systems = {"kdtrace", "embree"};
+  std::vector<std::string> modes = {"single", "packet4", "packet8"};
   std::string dragon = "build/data/dragon_vrip.ply.gz";
   std::vector<int> threads = {1, 2};
   int runs = 5;
@@ -99,6 +105,10 @@ std::string cpuName() {
   return "unknown CPU";
 }
 
+bool contains(const std::vector<std::string>& names, const std::string& name) {
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
 const Measurement* comparator(const std::vector<Measurement>& all, const Measurement& m) {
   for (const Measurement& other : all)
     if (other.system == "embree" && other.mode == m.mode && other.threads == m.threads) return &other;
@@ -113,25 +123,73 @@ void withEngineTest(const std::string& test, F f) {
   else f(MollerTrumboreTest{});
 }
 
-// The engine's three ways of tracing the image with the test: single rays,
-// packets of four and of eight.
+// The engine's ways of tracing the image with the test that modes name:
+// single rays, packets of four and of eight.
 template <typename Test>
 void addEngineMeasurements(const KdAccelerator& engine, double build, const Camera& camera,
-                           const CourseLighting& lighting, int size, int threads,
+                           const CourseLighting& lighting, int size, int threads, const std::vector<std::string>& modes,
                            std::vector<Measurement>& measurements) {
-  measurements.push_back({"kdtrace", "single", threads, build, [&, size, threads] {
-                            return traceImage(camera, lighting, size, size, threads, [&] {
-                              return SingleRayWorker<EngineQueries<KdAccelerator, Test>>{EngineQueries<KdAccelerator, Test>(engine)};
-                            });
-                          }});
-  measurements.push_back({"kdtrace", "packet4", threads, build, [&, size, threads] {
-                            return traceImage(camera, lighting, size, size, threads,
-                                              [&] { return EnginePacketWorker<Lanes4, Test>(engine); });
-                          }});
-  measurements.push_back({"kdtrace", "packet8", threads, build, [&, size, threads] {
-                            return traceImage(camera, lighting, size, size, threads,
-                                              [&] { return EnginePacketWorker<Lanes8, Test>(engine); });
-                          }});
+  if (contains(modes, "single"))
+    measurements.push_back({"kdtrace", "single", threads, build, [&, size, threads] {
+                              return traceImage(camera, lighting, size, size, threads, [&] {
+                                return SingleRayWorker<EngineQueries<KdAccelerator, Test>>{EngineQueries<KdAccelerator, Test>(engine)};
+                              });
+                            }});
+  if (contains(modes, "packet4"))
+    measurements.push_back({"kdtrace", "packet4", threads, build, [&, size, threads] {
+                              return traceImage(camera, lighting, size, size, threads,
+                                                [&] { return EnginePacketWorker<Lanes4, Test>(engine); });
+                            }});
+  if (contains(modes, "packet8"))
+    measurements.push_back({"kdtrace", "packet8", threads, build, [&, size, threads] {
+                              return traceImage(camera, lighting, size, size, threads,
+                                                [&] { return EnginePacketWorker<Lanes8, Test>(engine); });
+                            }});
+}
+
+#ifdef KDTRACE_HAVE_EMBREE
+// Embree's ways of tracing the image that modes name: rtcIntersect1 and
+// rtcOccluded1, packets of four and of eight.
+void addEmbreeMeasurements(const EmbreeScene& e, double build, const Camera& camera, const CourseLighting& lighting,
+                           int size, int threads, const std::vector<std::string>& modes,
+                           std::vector<Measurement>& measurements) {
+  if (contains(modes, "single"))
+    measurements.push_back({"embree", "single", threads, build, [&, size, threads] {
+                              return traceImage(camera, lighting, size, size, threads, [&] {
+                                return SingleRayWorker<EmbreeSingleQueries>{EmbreeSingleQueries(e)};
+                              });
+                            }});
+  if (contains(modes, "packet4"))
+    measurements.push_back({"embree", "packet4", threads, build, [&, size, threads] {
+                              return traceImage(camera, lighting, size, size, threads,
+                                                [&] { return EmbreePacketWorker<4>(e); });
+                            }});
+  if (contains(modes, "packet8"))
+    measurements.push_back({"embree", "packet8", threads, build, [&, size, threads] {
+                              return traceImage(camera, lighting, size, size, threads,
+                                                [&] { return EmbreePacketWorker<8>(e); });
+                            }});
+}
+#endif
+
+// Traces every measurement's image runs times, the measurements taking
+// turns. Under callgrind with --instr-atstart=no only these traces are
+// counted: with --systems and --modes naming one, the instructions (and
+// simulated cache misses) of its images alone.
+void traceInTurns(int runs, std::vector<Measurement>& measurements) {
+#ifdef KDTRACE_HAVE_CALLGRIND
+  CALLGRIND_START_INSTRUMENTATION;
+#endif
+  for (int run = 0; run < runs; ++run) {
+    for (Measurement& m : measurements) {
+      auto start = std::chrono::steady_clock::now();
+      m.counts = m.trace();
+      m.times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    }
+  }
+#ifdef KDTRACE_HAVE_CALLGRIND
+  CALLGRIND_STOP_INSTRUMENTATION;
+#endif
 }
 
 nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments& a) {
@@ -161,58 +219,42 @@ nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments&
   std::vector<std::unique_ptr<EmbreeScene>> embree(counts);
   std::vector<std::vector<double>> embree_builds(counts);
 #endif
+  const bool with_engine = contains(a.systems, "kdtrace");
   for (std::size_t i = 0; i < counts; ++i) {
     for (int run = 0; run < a.runs; ++run) {
-      KdTreeOptions options = a.choice.kd;
-      options.build_threads = static_cast<unsigned>(a.threads[i]);
-      engines[i] = std::make_unique<KdAccelerator>(soup, buildKdTree(soup, options));
-      engine_builds[i].push_back(engines[i]->tree().build_seconds);
+      if (with_engine) {
+        KdTreeOptions options = a.choice.kd;
+        options.build_threads = static_cast<unsigned>(a.threads[i]);
+        engines[i] = std::make_unique<KdAccelerator>(soup, buildKdTree(soup, options));
+        engine_builds[i].push_back(engines[i]->tree().build_seconds);
+      }
 #ifdef KDTRACE_HAVE_EMBREE
-      embree[i] = std::make_unique<EmbreeScene>(scene.mesh, a.threads[i]);
-      embree_builds[i].push_back(embree[i]->buildSeconds());
+      if (contains(a.systems, "embree")) {
+        embree[i] = std::make_unique<EmbreeScene>(scene.mesh, a.threads[i]);
+        embree_builds[i].push_back(embree[i]->buildSeconds());
+      }
 #endif
     }
   }
   std::vector<Measurement> measurements;
-  for (std::size_t i = 0; i < counts; ++i) {
-    const KdAccelerator& engine = *engines[i];
-    const int t = a.threads[i];
+  for (std::size_t i = 0; i < counts && engines[i]; ++i) {
     withEngineTest(a.test, [&](auto test) {
-      addEngineMeasurements<decltype(test)>(engine, median(engine_builds[i]), camera, lighting, size, t, measurements);
+      addEngineMeasurements<decltype(test)>(*engines[i], median(engine_builds[i]), camera, lighting, size,
+                                            a.threads[i], a.modes, measurements);
     });
   }
-  const KdTree& tree = engines.front()->tree();
 #ifdef KDTRACE_HAVE_EMBREE
-  for (std::size_t i = 0; i < counts; ++i) {
-    const EmbreeScene& e = *embree[i];
-    const int t = a.threads[i];
-    const double build = median(embree_builds[i]);
-    measurements.push_back({"embree", "single", t, build, [&, t] {
-                              return traceImage(camera, lighting, size, size, t, [&] {
-                                return SingleRayWorker<EmbreeSingleQueries>{EmbreeSingleQueries(e)};
-                              });
-                            }});
-    measurements.push_back({"embree", "packet4", t, build, [&, t] {
-                              return traceImage(camera, lighting, size, size, t, [&] { return EmbreePacketWorker<4>(e); });
-                            }});
-    measurements.push_back({"embree", "packet8", t, build, [&, t] {
-                              return traceImage(camera, lighting, size, size, t, [&] { return EmbreePacketWorker<8>(e); });
-                            }});
-  }
+  for (std::size_t i = 0; i < counts && embree[i]; ++i)
+    addEmbreeMeasurements(*embree[i], median(embree_builds[i]), camera, lighting, size, a.threads[i], a.modes,
+                          measurements);
 #endif
-  for (int run = 0; run < a.runs; ++run) {
-    for (Measurement& m : measurements) {
-      auto start = std::chrono::steady_clock::now();
-      m.counts = m.trace();
-      m.times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-    }
-  }
+  traceInTurns(a.runs, measurements);
   nlohmann::ordered_json result;
   result["scene"] = scene.name;
   result["triangles"] = scene.mesh.triangles.size();
   result["image"] = std::to_string(size) + " x " + std::to_string(size);
   result["camera"] = scene.course_camera ? "course" : "auto";
-  result["tree_bytes_per_triangle"] = double(tree.bytes()) / double(soup.size());
+  if (with_engine) result["tree_bytes_per_triangle"] = double(engines.front()->tree().bytes()) / double(soup.size());
   for (const Measurement& m : measurements) {
     const double seconds = median(m.times);
     const double rays = double(size) * size + double(m.counts.hits);
@@ -233,9 +275,12 @@ nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments&
 }
 
 void printScene(const nlohmann::ordered_json& s) {
-  std::printf("\n%s: %s triangles, %s, %s camera; tree %.1f bytes per triangle\n", s["scene"].get<std::string>().c_str(),
+  std::printf("\n%s: %s triangles, %s, %s camera", s["scene"].get<std::string>().c_str(),
               std::to_string(s["triangles"].get<std::size_t>()).c_str(), s["image"].get<std::string>().c_str(),
-              s["camera"].get<std::string>().c_str(), s["tree_bytes_per_triangle"].get<double>());
+              s["camera"].get<std::string>().c_str());
+  if (s.contains("tree_bytes_per_triangle"))
+    std::printf("; tree %.1f bytes per triangle", s["tree_bytes_per_triangle"].get<double>());
+  std::printf("\n");
   std::printf("  %-13s %-8s %7s %9s %10s %9s %9s %9s %8s\n", "system", "rays", "threads", "build s", "trace ms",
               "Mrays/s", "hits", "occluded", "/ embree");
   for (const auto& r : s["results"]) {
@@ -311,6 +356,10 @@ void scalingStudy(const BenchArguments& a) {
 
 void run(const BenchArguments& a) {
   if (!a.scaling.empty()) return scalingStudy(a);
+#ifndef KDTRACE_HAVE_EMBREE
+  if (!contains(a.systems, "kdtrace"))
+    throw std::invalid_argument("bench: --systems embree, but kdtrace was built without Embree (scripts/bench installs it)");
+#endif
   nlohmann::ordered_json all;
   all["cpu"] = cpuName();
   all["cores"] = std::thread::hardware_concurrency();
@@ -344,6 +393,12 @@ void addBenchCommand(CLI::App& app) {
       "Trace the same images through a kdtrace tree (default: fast with --termination-factor 1 --extra-depth 0 "
       "--empty-bonus 0.3 --leaf-blocks 8 --intersection-cost 1 --binned-above 1024, the quickest trace measured) and through Embree, and compare");
   command->add_option("--scenes", a->scenes, "teapot, teapot-100k, teapot-1.6m, dragon, or OBJ/PLY files")
+      ->capture_default_str();
+  command->add_option("--systems", a->systems, "the systems to measure: kdtrace, embree")
+      ->check(CLI::IsMember({"kdtrace", "embree"}))
+      ->capture_default_str();
+  command->add_option("--modes", a->modes, "the rays to trace: single, packet4, packet8")
+      ->check(CLI::IsMember({"single", "packet4", "packet8"}))
       ->capture_default_str();
   command->add_option("--dragon", a->dragon, "the Stanford dragon (scripts/bench fetches it)")->capture_default_str();
   command->add_option("--threads", a->threads, "thread counts to measure")->check(CLI::Range(1, 256))->capture_default_str();

@@ -162,6 +162,37 @@ TEST_F(KdtraceCommand, BenchReportsEverySystemsFigures) {
   EXPECT_EQ(bench["test"], "moller-trumbore");
 }
 
+// --systems and --modes choose what is measured: one system's one kind of
+// rays alone, as callgrind should count them.
+TEST_F(KdtraceCommand, BenchMeasuresTheSystemsAndModesNamed) {
+  CommandResult engine = run("bench --scenes teapot --runs 1 --threads 1 --systems kdtrace --modes single packet4 "
+                             "--json bench.json");
+  ASSERT_EQ(engine.exit_code, 0) << engine.err;
+  const nlohmann::json scene = json("bench.json")["scenes"][0];
+  ASSERT_EQ(scene["results"].size(), 2u);
+  EXPECT_EQ(scene["results"][0]["mode"], "single");
+  EXPECT_EQ(scene["results"][1]["mode"], "packet4");
+  for (const auto& r : scene["results"]) {
+    EXPECT_EQ(r["system"], "kdtrace");
+    EXPECT_FALSE(r.contains("ratio_to_embree"));
+  }
+  EXPECT_TRUE(scene.contains("tree_bytes_per_triangle"));
+  CommandResult embree = run("bench --scenes teapot --runs 1 --threads 1 --systems embree --modes packet8 "
+                             "--json bench.json");
+  if (json("bench.json")["embree"].is_null()) {
+    EXPECT_NE(embree.exit_code, 0);
+    EXPECT_NE(embree.err.find("without Embree"), std::string::npos) << embree.err;
+  } else {
+    ASSERT_EQ(embree.exit_code, 0) << embree.err;
+    const nlohmann::json alone = json("bench.json")["scenes"][0];
+    ASSERT_EQ(alone["results"].size(), 1u);
+    EXPECT_EQ(alone["results"][0]["system"], "embree");
+    EXPECT_FALSE(alone.contains("tree_bytes_per_triangle"));
+  }
+  EXPECT_NE(run("bench --scenes teapot --modes packet16").exit_code, 0);
+  EXPECT_NE(run("bench --scenes teapot --systems optix").exit_code, 0);
+}
+
 TEST_F(KdtraceCommand, BenchTakesTheTreesOptionsButNotBruteForce) {
   CommandResult refined = run("bench --scenes teapot --runs 1 --threads 1 --termination-factor 1.3 --extra-depth 4 "
                               "--json bench.json");
