@@ -134,9 +134,10 @@ private:
     if (!walksTree()) return singleRays<AnyHit>(rays, active, t_max, found, hits);
     alignas(32) float ox[kWidth], oy[kWidth], oz[kWidth], dx[kWidth], dy[kWidth], dz[kWidth], best[kWidth];
     int active_lanes = 0;
+    const int stand_in = firstActive(active);
     for (int i = 0; i < kWidth; ++i) {
       // An inactive lane repeats an active ray, so that every lane holds one.
-      const Ray& r = rays[active[i] ? i : firstActive(active)];
+      const Ray& r = rays[active[i] ? i : stand_in];
       ox[i] = r.origin.x, oy[i] = r.origin.y, oz[i] = r.origin.z;
       dx[i] = r.direction.x, dy[i] = r.direction.y, dz[i] = r.direction.z;
       found[i] = active[i] ? false : found[i];
