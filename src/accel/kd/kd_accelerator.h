@@ -61,6 +61,7 @@ private:
     // negative too).
     bool above_first[3];
 
+    AxisRay() = default;  // for tight boxes, whose traversal reads none of it
     explicit AxisRay(const Ray& ray) {
       for (int axis = 0; axis < 3; ++axis) {
         origin[axis] = ray.origin[axis];
@@ -173,7 +174,7 @@ private:
   template <typename Test, bool AnyHit, bool Tight, bool InnerLists, bool Counting>
   void visitBoxesOrCellsInOrder(const Ray& ray, Search<Test>& search, Hit& nearest,
                                 QueryContext<Counting>& context) const {
-    const AxisRay axis_ray(ray);
+    const AxisRay axis_ray = Tight ? AxisRay() : AxisRay(ray);
     float t_enter, t_exit;
     if (!tree_.boxes[0].intersect(ray, search.t_max, t_enter, t_exit)) return;
     // Not clipped in place: the out-of-line test would take current's
