@@ -123,52 +123,44 @@ void withEngineTest(const std::string& test, F f) {
   else f(MollerTrumboreTest{});
 }
 
-// The engine's ways of tracing the image with the test that modes name:
-// single rays, packets of four and of eight.
+// A measurement of the system's mode, if modes names it: the image traced
+// on threads, each thread with the worker make_worker() gives.
+template <typename MakeWorker>
+void addMeasurement(const char* system, const char* mode, const std::vector<std::string>& modes, int threads,
+                    double build, const Camera& camera, const CourseLighting& lighting, int size,
+                    MakeWorker make_worker, std::vector<Measurement>& measurements) {
+  if (!contains(modes, mode)) return;
+  measurements.push_back({system, mode, threads, build, [&camera, &lighting, size, threads, make_worker] {
+                            return traceImage(camera, lighting, size, size, threads, make_worker);
+                          }});
+}
+
+// The engine's ways of tracing the image with the test: single rays,
+// packets of four and of eight.
 template <typename Test>
 void addEngineMeasurements(const KdAccelerator& engine, double build, const Camera& camera,
                            const CourseLighting& lighting, int size, int threads, const std::vector<std::string>& modes,
                            std::vector<Measurement>& measurements) {
-  if (contains(modes, "single"))
-    measurements.push_back({"kdtrace", "single", threads, build, [&, size, threads] {
-                              return traceImage(camera, lighting, size, size, threads, [&] {
-                                return SingleRayWorker<EngineQueries<KdAccelerator, Test>>{EngineQueries<KdAccelerator, Test>(engine)};
-                              });
-                            }});
-  if (contains(modes, "packet4"))
-    measurements.push_back({"kdtrace", "packet4", threads, build, [&, size, threads] {
-                              return traceImage(camera, lighting, size, size, threads,
-                                                [&] { return EnginePacketWorker<Lanes4, Test>(engine); });
-                            }});
-  if (contains(modes, "packet8"))
-    measurements.push_back({"kdtrace", "packet8", threads, build, [&, size, threads] {
-                              return traceImage(camera, lighting, size, size, threads,
-                                                [&] { return EnginePacketWorker<Lanes8, Test>(engine); });
-                            }});
+  using Queries = EngineQueries<KdAccelerator, Test>;
+  const auto add = [&](const char* mode, auto make_worker) {
+    addMeasurement("kdtrace", mode, modes, threads, build, camera, lighting, size, make_worker, measurements);
+  };
+  add("single", [&engine] { return SingleRayWorker<Queries>{Queries(engine)}; });
+  add("packet4", [&engine] { return EnginePacketWorker<Lanes4, Test>(engine); });
+  add("packet8", [&engine] { return EnginePacketWorker<Lanes8, Test>(engine); });
 }
 
 #ifdef KDTRACE_HAVE_EMBREE
-// Embree's ways of tracing the image that modes name: rtcIntersect1 and
-// rtcOccluded1, packets of four and of eight.
+// Embree's: rtcIntersect1 and rtcOccluded1, packets of four and of eight.
 void addEmbreeMeasurements(const EmbreeScene& e, double build, const Camera& camera, const CourseLighting& lighting,
                            int size, int threads, const std::vector<std::string>& modes,
                            std::vector<Measurement>& measurements) {
-  if (contains(modes, "single"))
-    measurements.push_back({"embree", "single", threads, build, [&, size, threads] {
-                              return traceImage(camera, lighting, size, size, threads, [&] {
-                                return SingleRayWorker<EmbreeSingleQueries>{EmbreeSingleQueries(e)};
-                              });
-                            }});
-  if (contains(modes, "packet4"))
-    measurements.push_back({"embree", "packet4", threads, build, [&, size, threads] {
-                              return traceImage(camera, lighting, size, size, threads,
-                                                [&] { return EmbreePacketWorker<4>(e); });
-                            }});
-  if (contains(modes, "packet8"))
-    measurements.push_back({"embree", "packet8", threads, build, [&, size, threads] {
-                              return traceImage(camera, lighting, size, size, threads,
-                                                [&] { return EmbreePacketWorker<8>(e); });
-                            }});
+  const auto add = [&](const char* mode, auto make_worker) {
+    addMeasurement("embree", mode, modes, threads, build, camera, lighting, size, make_worker, measurements);
+  };
+  add("single", [&e] { return SingleRayWorker<EmbreeSingleQueries>{EmbreeSingleQueries(e)}; });
+  add("packet4", [&e] { return EmbreePacketWorker<4>(e); });
+  add("packet8", [&e] { return EmbreePacketWorker<8>(e); });
 }
 #endif
 
