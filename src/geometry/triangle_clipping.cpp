@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
+#include <utility>
 
 namespace kdtrace {
 namespace {
@@ -13,14 +15,16 @@ struct Polygon {
   int size = 0;
 };
 
-// Keeps the part of the polygon on the side of the plane x[axis] = position
-// where sign * (x[axis] - position) >= 0. A polygon wholly on that side is
-// left as it is, without a copy: a straddler mostly crosses one or two of a
-// cell's six planes.
-void clip(Polygon& polygon, int axis, float position, float sign) {
+// Writes to out the part of the polygon on the side of the plane
+// x[axis] = position where sign * (x[axis] - position) >= 0, and returns
+// true; returns false, writing nothing, for a polygon wholly on that side: a
+// straddler mostly crosses one or two of a cell's six planes. The axis is a
+// constant, so that reading a corner's component is not a branch on it.
+template <int axis>
+bool clip(const Polygon& polygon, float position, float sign, Polygon& out) {
   const auto outside = [&](const Vec3& p) { return sign * (p[axis] - position) < 0; };
-  if (std::none_of(polygon.corners.begin(), polygon.corners.begin() + polygon.size, outside)) return;
-  Polygon out;
+  if (std::none_of(polygon.corners.begin(), polygon.corners.begin() + polygon.size, outside)) return false;
+  out.size = 0;
   for (int i = 0; i < polygon.size; ++i) {
     const Vec3& p = polygon.corners[i];
     const Vec3& q = polygon.corners[(i + 1) % polygon.size];
@@ -32,21 +36,27 @@ void clip(Polygon& polygon, int axis, float position, float sign) {
       out.corners[out.size++] = crossing;
     }
   }
-  polygon = out;
+  return true;
 }
 
 }  // namespace
 
 Bounds3 clippedBounds(const std::array<Vec3, 3>& triangle, const Bounds3& box) {
-  Polygon polygon;
-  for (const Vec3& p : triangle) polygon.corners[polygon.size++] = p;
-  for (int axis = 0; axis < 3; ++axis) {
-    clip(polygon, axis, box.lo[axis], 1);
-    clip(polygon, axis, box.hi[axis], -1);
-  }
-  if (polygon.size == 0) return Bounds3();
+  // Clipped from one buffer into the other, and back.
+  Polygon buffers[2];
+  Polygon* polygon = &buffers[0];
+  Polygon* spare = &buffers[1];
+  for (const Vec3& p : triangle) polygon->corners[polygon->size++] = p;
+  const auto clipToSlab = [&](auto axis) {
+    if (clip<axis()>(*polygon, box.lo[axis()], 1, *spare)) std::swap(polygon, spare);
+    if (clip<axis()>(*polygon, box.hi[axis()], -1, *spare)) std::swap(polygon, spare);
+  };
+  clipToSlab(std::integral_constant<int, 0>());
+  clipToSlab(std::integral_constant<int, 1>());
+  clipToSlab(std::integral_constant<int, 2>());
+  if (polygon->size == 0) return Bounds3();
   Bounds3 bounds;
-  for (int i = 0; i < polygon.size; ++i) bounds.extend(polygon.corners[i]);
+  for (int i = 0; i < polygon->size; ++i) bounds.extend(polygon->corners[i]);
   // The crossings are rounded, possibly to just inside the true triangle: a
   // few units in the last place outwards keep the bounds conservative, and
   // the box keeps them inside.
