@@ -26,6 +26,8 @@
 #include <string>
 #include <thread>
 
+#include <immintrin.h>
+
 namespace kdtrace {
 namespace {
 
@@ -551,12 +553,15 @@ private:
     // in two copies: neighbouring triangles mostly fall into the same bins,
     // and one copy would make each count wait for the one before.
     bins_.assign(12 * bins, 0);
+    const float last_bin = static_cast<float>(bins - 1);
     const auto bin = [&](float x, int axis) {
       // Clamped so that rounding, and NaN from an extent beyond the float
-      // range, stay in the bins.
-      const float b = (x - box.lo[axis]) * scale[axis];
-      const float clamped = b > 0 ? std::min(b, static_cast<float>(bins - 1)) : 0.0f;
-      return axis * bins + static_cast<std::size_t>(clamped);
+      // range, stay in the bins. The instructions max (which gives its
+      // second operand, 0, for NaN) and min, and a 32-bit conversion: no
+      // branches, which compilers make of the conditional expressions.
+      const __m128 b = _mm_set_ss((x - box.lo[axis]) * scale[axis]);
+      const float clamped = _mm_cvtss_f32(_mm_min_ss(_mm_max_ss(b, _mm_setzero_ps()), _mm_set_ss(last_bin)));
+      return axis * bins + static_cast<std::uint32_t>(static_cast<std::int32_t>(clamped));
     };
     for (std::size_t i = 0; i < references.size(); ++i) {
       std::uint32_t* begins = bins_.data() + (i & 1) * 6 * bins;
