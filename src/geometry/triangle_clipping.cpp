@@ -16,23 +16,23 @@ struct Polygon {
 };
 
 // Writes to out the part of the polygon on the side of the plane
-// x[axis] = position where sign * (x[axis] - position) >= 0, and returns
+// x[Axis] = position where sign * (x[Axis] - position) >= 0, and returns
 // true; returns false, writing nothing, for a polygon wholly on that side: a
 // straddler mostly crosses one or two of a cell's six planes. The axis is a
 // constant, so that reading a corner's component is not a branch on it.
-template <int axis>
+template <int Axis>
 bool clip(const Polygon& polygon, float position, float sign, Polygon& out) {
-  const auto outside = [&](const Vec3& p) { return sign * (p[axis] - position) < 0; };
+  const auto outside = [&](const Vec3& p) { return sign * (p[Axis] - position) < 0; };
   if (std::none_of(polygon.corners.begin(), polygon.corners.begin() + polygon.size, outside)) return false;
   out.size = 0;
   for (int i = 0; i < polygon.size; ++i) {
     const Vec3& p = polygon.corners[i];
     const Vec3& q = polygon.corners[(i + 1) % polygon.size];
-    float dp = sign * (p[axis] - position), dq = sign * (q[axis] - position);
+    float dp = sign * (p[Axis] - position), dq = sign * (q[Axis] - position);
     if (dp >= 0) out.corners[out.size++] = p;
     if ((dp < 0 && dq > 0) || (dp > 0 && dq < 0)) {
       Vec3 crossing = p + (q - p) * (dp / (dp - dq));
-      crossing[axis] = position;  // exactly on the plane, whatever the rounding
+      crossing[Axis] = position;  // exactly on the plane, whatever the rounding
       out.corners[out.size++] = crossing;
     }
   }

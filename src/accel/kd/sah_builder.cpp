@@ -556,9 +556,10 @@ private:
     const float last_bin = static_cast<float>(bins - 1);
     const auto bin = [&](float x, int axis) {
       // Clamped so that rounding, and NaN from an extent beyond the float
-      // range, stay in the bins. The instructions max (which gives its
-      // second operand, 0, for NaN) and min, and a 32-bit conversion: no
-      // branches, which compilers make of the conditional expressions.
+      // range, stay in the bins: by the max and min instructions (max gives
+      // its second operand, 0, for NaN) and converted through 32 bits, since
+      // GCC makes branches of a conditional clamp and of a conversion to
+      // size_t, two for every coordinate of every reference.
       const __m128 b = _mm_set_ss((x - box.lo[axis]) * scale[axis]);
       const float clamped = _mm_cvtss_f32(_mm_min_ss(_mm_max_ss(b, _mm_setzero_ps()), _mm_set_ss(last_bin)));
       return axis * bins + static_cast<std::uint32_t>(static_cast<std::int32_t>(clamped));
