@@ -1,9 +1,9 @@
 #include "geometry/triangle_clipping.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
-#include <type_traits>
 #include <utility>
 
 namespace kdtrace {
@@ -22,13 +22,21 @@ struct Polygon {
 // constant, so that reading a corner's component is not a branch on it.
 template <int Axis>
 bool clip(const Polygon& polygon, float position, float sign, Polygon& out) {
-  const auto outside = [&](const Vec3& p) { return sign * (p[Axis] - position) < 0; };
-  if (std::none_of(polygon.corners.begin(), polygon.corners.begin() + polygon.size, outside)) return false;
+  // Each corner's signed distance, worked out once: the test whether any
+  // lies outside and the clipping loop (which reads each twice) share it.
+  std::array<float, 9> distance;
+  bool any_outside = false;
+  for (int i = 0; i < polygon.size; ++i) {
+    distance[i] = sign * (polygon.corners[i][Axis] - position);
+    any_outside |= distance[i] < 0;
+  }
+  if (!any_outside) return false;
   out.size = 0;
   for (int i = 0; i < polygon.size; ++i) {
+    const int j = i + 1 < polygon.size ? i + 1 : 0;
     const Vec3& p = polygon.corners[i];
-    const Vec3& q = polygon.corners[(i + 1) % polygon.size];
-    float dp = sign * (p[Axis] - position), dq = sign * (q[Axis] - position);
+    const Vec3& q = polygon.corners[j];
+    const float dp = distance[i], dq = distance[j];
     if (dp >= 0) out.corners[out.size++] = p;
     if ((dp < 0 && dq > 0) || (dp > 0 && dq < 0)) {
       Vec3 crossing = p + (q - p) * (dp / (dp - dq));
@@ -39,6 +47,14 @@ bool clip(const Polygon& polygon, float position, float sign, Polygon& out) {
   return true;
 }
 
+// Clips the polygon to the box's slab on the axis, from one buffer into the
+// other where a plane cuts it.
+template <int Axis>
+void clipToSlab(const Bounds3& box, Polygon*& polygon, Polygon*& spare) {
+  if (clip<Axis>(*polygon, box.lo[Axis], 1, *spare)) std::swap(polygon, spare);
+  if (clip<Axis>(*polygon, box.hi[Axis], -1, *spare)) std::swap(polygon, spare);
+}
+
 }  // namespace
 
 Bounds3 clippedBounds(const std::array<Vec3, 3>& triangle, const Bounds3& box) {
@@ -47,13 +63,9 @@ Bounds3 clippedBounds(const std::array<Vec3, 3>& triangle, const Bounds3& box) {
   Polygon* polygon = &buffers[0];
   Polygon* spare = &buffers[1];
   for (const Vec3& p : triangle) polygon->corners[polygon->size++] = p;
-  const auto clipToSlab = [&](auto axis) {
-    if (clip<axis()>(*polygon, box.lo[axis()], 1, *spare)) std::swap(polygon, spare);
-    if (clip<axis()>(*polygon, box.hi[axis()], -1, *spare)) std::swap(polygon, spare);
-  };
-  clipToSlab(std::integral_constant<int, 0>());
-  clipToSlab(std::integral_constant<int, 1>());
-  clipToSlab(std::integral_constant<int, 2>());
+  clipToSlab<0>(box, polygon, spare);
+  clipToSlab<1>(box, polygon, spare);
+  clipToSlab<2>(box, polygon, spare);
   if (polygon->size == 0) return Bounds3();
   Bounds3 bounds;
   for (int i = 0; i < polygon->size; ++i) bounds.extend(polygon->corners[i]);
