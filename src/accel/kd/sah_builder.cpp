@@ -181,18 +181,41 @@ private:
       writer_.makeLeaf(node, trianglesOf(events[0]), lineage.depth);
       return;
     }
+    Children<EventLists> children(box, split);
+    if (split.below == 0 || split.above == 0) {
+      cutOffEmptySpace(events, split, count, children);
+    } else {
+      partEvents(events, split, count, node, children);
+    }
+    buildChildren(node, split, children, lineage, count);
+  }
+
+  // A split that cuts off empty space (a third of the SAH's nodes): every
+  // triangle lies on the other side, its events unchanged. The sweep's
+  // counts are exact (worked out from the same events as classify()
+  // would use), so no pass over the events is needed to tell.
+  static void cutOffEmptySpace(EventLists& events, const Split& split, std::size_t count,
+                               Children<EventLists>& c) {
+    const bool all_above = split.below == 0;
+    (all_above ? c.above : c.below) = std::move(events);
+    (all_above ? c.above_count : c.below_count) = count;
+  }
+
+  // A split with triangles on both sides: each triangle marked below,
+  // above or both, the events handed to the children by the marks, and the
+  // straddlers kept here or given new events in both.
+  void partEvents(EventLists& events, const Split& split, std::size_t count, std::uint32_t node,
+                  Children<EventLists>& c) {
     const OneSided one_sided = classify(events[split.axis], split);
     const std::vector<KdReference> here = straddlers(events[0], count - one_sided.below - one_sided.above);
-    Children<EventLists> children(box, split);
-    children.below_count = one_sided.below;
-    children.above_count = one_sided.above;
-    distribute(events, one_sided, here.size(), children.below, children.above);
+    c.below_count = one_sided.below;
+    c.above_count = one_sided.above;
+    distribute(events, one_sided, here.size(), c.below, c.above);
     if (options_.straddle == StraddlePolicy::node) {
       writer_.setInnerTriangles(node, here);
     } else {
-      addStraddlers(here, children);
+      addStraddlers(here, c);
     }
-    buildChildren(node, split, children, lineage, count);
   }
 
   // A node of at least options_.binned_above references, split at the
