@@ -149,6 +149,10 @@ private:
     unsigned depth;
     unsigned costly_splits;
     ReferenceShare share;
+    // Its events are its parent's as they were (the parent cut off empty
+    // space), and the builder still holds their positions, tallied for the
+    // parent's split.
+    bool tallied = false;
   };
 
   // The node's triangles, each once: those with a start or planar event.
@@ -176,18 +180,20 @@ private:
   void buildNode(EventLists& events, const Bounds3& box, Lineage lineage, std::size_t count) {
     std::uint32_t node = writer_.addNode(box);
     Split split;
-    if (count >= options_.leaf_size && lineage.depth < depth_limit_) split = bestSplit(events, box, count);
+    if (count >= options_.leaf_size && lineage.depth < depth_limit_)
+      split = bestSplit(events, box, count, lineage.tallied);
     if (!worthSplitting(split, count, lineage)) {
       writer_.makeLeaf(node, trianglesOf(events[0]), lineage.depth);
       return;
     }
     Children<EventLists> children(box, split);
-    if (split.below == 0 || split.above == 0) {
+    const bool cut_off = split.below == 0 || split.above == 0;
+    if (cut_off) {
       cutOffEmptySpace(events, split, count, children);
     } else {
       partEvents(events, split, count, node, children);
     }
-    buildChildren(node, split, children, lineage, count);
+    buildChildren(node, split, children, lineage, count, cut_off);
   }
 
   // A split that cuts off empty space (a third of the SAH's nodes): every
@@ -249,17 +255,20 @@ private:
   // Builds a split node's children, the above subtree near the root on a
   // thread of its own, with its own writer and classification marks,
   // appended once the below subtree is written: the same layout as one
-  // thread writes.
+  // thread writes. events_kept: the child with triangles holds the node's
+  // events as they were, whose positions a child built on this thread then
+  // finds tallied.
   template <typename Triangles>
   void buildChildren(std::uint32_t node, const Split& split, Children<Triangles>& c, const Lineage& lineage,
-                     std::size_t count) {
-    auto child = [&](std::size_t side_count) {
+                     std::size_t count, bool events_kept = false) {
+    auto child = [&](std::size_t side_count, bool on_this_thread = true) {
       return Lineage{lineage.depth + 1, lineage.costly_splits,
-                     lineage.share.part(side_count, c.below_count + c.above_count)};
+                     lineage.share.part(side_count, c.below_count + c.above_count),
+                     events_kept && side_count > 0 && on_this_thread};
     };
     std::uint32_t above_node;
     if (lineage.depth < fork_levels_ && count >= kParallelTriangles) {
-      auto above_subtree = std::async(std::launch::async, [this, &c, l = child(c.above_count)] {
+      auto above_subtree = std::async(std::launch::async, [this, &c, l = child(c.above_count, false)] {
         SahBuilder builder(soup_, options_, fork_levels_);
         builder.buildChild(c.above, c.above_cell, l, c.above_count);
         return builder.writer_.subtree();
@@ -335,33 +344,35 @@ private:
   };
 
   // The best split: one sweep per axis over the sorted events, and the
-  // middle of the longest axis, considered last.
-  Split bestSplit(const EventLists& events, const Bounds3& box, std::size_t count) {
+  // middle of the longest axis, considered last. tallied: the positions of
+  // these events are still in positions_ (Lineage::tallied); the sweep
+  // alone depends on the box.
+  Split bestSplit(const EventLists& events, const Bounds3& box, std::size_t count, bool tallied) {
     Split best;
     if (!(box.surfaceArea() > 0)) return best;
     const int middle_axis = box.longestAxis();
     const float middle = 0.5f * (box.lo[middle_axis] + box.hi[middle_axis]);
     MiddleCounts at_middle;
     for (int axis = 0; axis < 3; ++axis) {
-      const std::size_t positions = tallyPositions(events[axis]);
-      sweep(positions, box, axis, count, best);
-      if (axis == middle_axis) at_middle = middleCounts(positions, Event::keyOf(middle), count);
+      if (!tallied) position_counts_[axis] = tallyPositions(events[axis], positions_[axis]);
+      sweep(position_counts_[axis], box, axis, count, best);
+      if (axis == middle_axis) at_middle = middleCounts(axis, Event::keyOf(middle), count);
     }
     if (count > 1) considerMiddle(box, middle_axis, middle, count, at_middle, best);
     return best;
   }
 
-  // The sweep's first pass: the axis's positions and their counts
-  // (positions_), returned as their number. Every event writes the running
+  // The sweep's first pass: the axis's positions and their counts (into
+  // positions), returned as their number. Every event writes the running
   // counts through it to its position's record and moves on to the next
   // record only where the position changes, so that the last event at a
   // position leaves the counts up to and at it: no branch depends on how
   // the events fall, and the counts are plain running sums.
-  std::size_t tallyPositions(const EventList& list) {
+  static std::size_t tallyPositions(const EventList& list, std::vector<Position>& positions) {
     const std::size_t n = list.size();
-    if (positions_.size() < n + 2) positions_.resize(n + 2);
-    positions_[0] = {0, 0, 0, 0};  // the counts before the first position
-    Position* out = positions_.data() + 1;
+    if (positions.size() < n + 2) positions.resize(n + 2);
+    positions[0] = {0, 0, 0, 0};  // the counts before the first position
+    Position* out = positions.data() + 1;
     std::uint32_t started = 0, planar = 0, ended = 0;
     for (std::size_t i = 0; i < n; ++i) {
       const std::uint32_t key = list[i].positionKey();
@@ -372,10 +383,10 @@ private:
       *out = {key, started, planar, ended};
       out += (i + 1 == n) | (list[i + 1 < n ? i + 1 : i].positionKey() != key);
     }
-    return static_cast<std::size_t>(out - (positions_.data() + 1));
+    return static_cast<std::size_t>(out - (positions.data() + 1));
   }
 
-  // The costs of a split at position k (positions_[k + 1]) with the
+  // The costs of a split at position k (positions_[axis][k + 1]) with the
   // triangles lying in it below and above. Below a position's plane lie
   // the triangles started before it, above it those not ended at it.
   struct PlaneCosts {
@@ -398,7 +409,7 @@ private:
   // first of equals, replaces best if cheaper.
   void sweep(std::size_t positions, const Bounds3& box, int axis, std::size_t count, Split& best) {
     const SplitCost cost(options_, box, axis, count);
-    const Position* p = positions_.data();
+    const Position* p = positions_[axis].data();
     const std::uint32_t lo = Event::keyOf(box.lo[axis]), hi = Event::keyOf(box.hi[axis]);
     std::size_t first = 0, end = positions;
     while (first < end && !(lo < p[first + 1].key)) ++first;
@@ -430,15 +441,16 @@ private:
   // The counts of a split at the middle key, from the last position up to
   // it: below, the triangles starting before the middle or lying in it;
   // above, those ending or lying beyond it.
-  MiddleCounts middleCounts(std::size_t positions, std::uint32_t middle, std::size_t count) const {
-    const Position* first = positions_.data() + 1;
+  MiddleCounts middleCounts(int axis, std::uint32_t middle, std::size_t count) const {
+    const std::size_t positions = position_counts_[axis];
+    const Position* first = positions_[axis].data() + 1;
     const Position* after = std::upper_bound(first, first + positions, middle,
                                              [](std::uint32_t key, const Position& p) { return key < p.key; });
     if (after == first) return {0, count};
     const Position& last = after[-1];
     if (last.key != middle) return {last.started, count - last.ended};
     // Those starting at the middle are not below it; those lying in it are.
-    const Position& before = after[-2];  // positions_[0] before the first
+    const Position& before = after[-2];  // positions_[axis][0] before the first
     return {before.started + (last.planar - before.planar), count - last.ended};
   }
 
@@ -665,7 +677,10 @@ private:
   unsigned fork_levels_;
   std::vector<Side> side_;  // per triangle, valid for the node being split
   std::vector<std::uint32_t> bins_;  // the binned SAH's counts, reused node after node
-  std::vector<Position> positions_;  // the sweep's positions on one axis, from [1]; [0] holds zero counts
+  // The sweep's positions on each axis, from [1] ([0] holds zero counts),
+  // and how many: the last node's, until another node's are tallied.
+  std::array<std::vector<Position>, 3> positions_;
+  std::array<std::size_t, 3> position_counts_{};
   std::vector<float> costs_;         // and the cost of a split at each
   std::array<std::vector<Event>, 3> fresh_below_, fresh_above_;  // the straddlers' new events, reused node after node
 };
