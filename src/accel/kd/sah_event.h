@@ -98,6 +98,9 @@ private:
 };
 
 inline void EventList::sortFromTriangleOrder() {
+  // No counts to clear for a list in order already (the empty space a
+  // binned split cuts off has no events).
+  if (size_ < 2) return;
   // Digits of 11, 11 and 12 bits above the triangle's 30.
   constexpr int kShifts[3] = {30, 41, 52};
   constexpr std::size_t kBuckets = 1 << 12;
