@@ -374,14 +374,24 @@ private:
     positions[0] = {0, 0, 0, 0};  // the counts before the first position
     Position* out = positions.data() + 1;
     std::uint32_t started = 0, planar = 0, ended = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::uint32_t key = list[i].positionKey();
+    const auto count = [&](std::size_t i) {
       const EventType type = list[i].type();
       started += type != kEnd;
       planar += type == kPlanar;
       ended += type != kStart;
+    };
+    // Each event's key read once: as the next one's, then as its own.
+    std::uint32_t key = n > 0 ? list[0].positionKey() : 0;
+    for (std::size_t i = 0; i + 1 < n; ++i) {
+      const std::uint32_t next_key = list[i + 1].positionKey();
+      count(i);
       *out = {key, started, planar, ended};
-      out += (i + 1 == n) | (list[i + 1 < n ? i + 1 : i].positionKey() != key);
+      out += next_key != key;
+      key = next_key;
+    }
+    if (n > 0) {
+      count(n - 1);
+      *out++ = {key, started, planar, ended};
     }
     return static_cast<std::size_t>(out - (positions.data() + 1));
   }
