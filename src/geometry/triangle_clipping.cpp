@@ -55,20 +55,33 @@ void clipToSlab(const Bounds3& box, Polygon*& polygon, Polygon*& spare) {
   if (clip<Axis>(*polygon, box.hi[Axis], -1, *spare)) std::swap(polygon, spare);
 }
 
-}  // namespace
-
-Bounds3 clippedBounds(const std::array<Vec3, 3>& triangle, const Bounds3& box) {
-  // Clipped from one buffer into the other, and back.
-  Polygon buffers[2];
+// The triangle clipped to the box, in one of the two buffers.
+const Polygon& clipToBox(const std::array<Vec3, 3>& triangle, const Bounds3& box, Polygon (&buffers)[2]) {
   Polygon* polygon = &buffers[0];
   Polygon* spare = &buffers[1];
+  polygon->size = 0;
   for (const Vec3& p : triangle) polygon->corners[polygon->size++] = p;
   clipToSlab<0>(box, polygon, spare);
   clipToSlab<1>(box, polygon, spare);
   clipToSlab<2>(box, polygon, spare);
-  if (polygon->size == 0) return Bounds3();
+  return *polygon;
+}
+
+// The part of the polygon on one side of the plane: the polygon itself, or
+// its clipped part in spare.
+const Polygon& partOn(const Polygon& polygon, int axis, float position, float sign, Polygon& spare) {
+  switch (axis) {
+    case 0: return clip<0>(polygon, position, sign, spare) ? spare : polygon;
+    case 1: return clip<1>(polygon, position, sign, spare) ? spare : polygon;
+    default: return clip<2>(polygon, position, sign, spare) ? spare : polygon;
+  }
+}
+
+// The polygon's bounds, within the box.
+Bounds3 boundsWithin(const Polygon& polygon, const Bounds3& box) {
+  if (polygon.size == 0) return Bounds3();
   Bounds3 bounds;
-  for (int i = 0; i < polygon->size; ++i) bounds.extend(polygon->corners[i]);
+  for (int i = 0; i < polygon.size; ++i) bounds.extend(polygon.corners[i]);
   // The crossings are rounded, possibly to just inside the true triangle: a
   // few units in the last place outwards keep the bounds conservative, and
   // the box keeps them inside.
@@ -79,6 +92,21 @@ Bounds3 clippedBounds(const std::array<Vec3, 3>& triangle, const Bounds3& box) {
     bounds.hi[axis] += margin;
   }
   return Bounds3::intersection(bounds, box);
+}
+
+}  // namespace
+
+PartBounds clippedPartBounds(const std::array<Vec3, 3>& triangle, const Bounds3& box, int axis, float position) {
+  Polygon buffers[2];
+  const Polygon& inside = clipToBox(triangle, box, buffers);
+  Bounds3 below_box = box, above_box = box;
+  below_box.hi[axis] = position;
+  above_box.lo[axis] = position;
+  Polygon part;
+  PartBounds parts;
+  parts.below = boundsWithin(partOn(inside, axis, position, -1, part), below_box);
+  parts.above = boundsWithin(partOn(inside, axis, position, 1, part), above_box);
+  return parts;
 }
 
 }  // namespace kdtrace

@@ -9,9 +9,16 @@
 
 namespace kdtrace {
 
+// The bounds of a triangle's parts on the two sides of a plane.
+struct PartBounds {
+  Bounds3 below, above;
+};
+
 // Clips the triangle against the six planes of the box (Sutherland and
-// Hodgman) and returns the bounds of what is left, within the box; an empty
-// box when the triangle misses it.
-Bounds3 clippedBounds(const std::array<Vec3, 3>& triangle, const Bounds3& box);
+// Hodgman), parts what is left at the plane x[axis] = position, and
+// returns the bounds of the two parts, each within its half of the box;
+// an empty box for a half the triangle misses. Clipping once for both
+// halves, not once for each, takes the box's planes once.
+PartBounds clippedPartBounds(const std::array<Vec3, 3>& triangle, const Bounds3& box, int axis, float position);
 
 }  // namespace kdtrace

@@ -1,7 +1,5 @@
 #include "accel/kd/kd_build_support.h"
 
-#include "geometry/triangle_clipping.h"
-
 #include <algorithm>
 #include <cmath>
 
@@ -19,12 +17,13 @@ std::vector<KdReference> initialReferences(const TriangleSoup& soup, Bounds3& sc
   return references;
 }
 
-Bounds3 boundsInCell(const TriangleSoup& soup, std::uint32_t triangle, const Bounds3& reference,
-                     const Bounds3& cell, StraddlePolicy policy) {
-  if (policy == StraddlePolicy::clip) {
-    return clippedBounds(soup.corners[triangle], Bounds3::intersection(reference, cell));
-  }
-  return Bounds3::intersection(reference, cell);
+PartBounds boundsInChildren(const TriangleSoup& soup, std::uint32_t triangle, const Bounds3& reference, int axis,
+                            float position, StraddlePolicy policy) {
+  if (policy == StraddlePolicy::clip) return clippedPartBounds(soup.corners[triangle], reference, axis, position);
+  PartBounds parts{reference, reference};
+  parts.below.hi[axis] = std::min(reference.hi[axis], position);
+  parts.above.lo[axis] = std::max(reference.lo[axis], position);
+  return parts;
 }
 
 unsigned depthLimit(const KdTreeOptions& options, std::size_t triangles) {

@@ -5,6 +5,7 @@
 
 #include "accel/kd/kd_tree.h"
 #include "accel/triangle_soup.h"
+#include "geometry/triangle_clipping.h"
 
 #include <algorithm>
 #include <vector>
@@ -22,11 +23,12 @@ struct KdReference {
 // infinite coordinate cannot, and stay out of the tree), and their box.
 std::vector<KdReference> initialReferences(const TriangleSoup& soup, Bounds3& scene_box);
 
-// The bounds of a straddling triangle in a child's cell: its clipped part
-// (StraddlePolicy::clip) or its box cut to the cell (StraddlePolicy::both).
-// Empty when a clipped triangle misses the cell.
-Bounds3 boundsInCell(const TriangleSoup& soup, std::uint32_t triangle, const Bounds3& reference,
-                     const Bounds3& cell, StraddlePolicy policy);
+// The bounds of a straddling triangle in the two children of a cell split
+// at position on axis: those of its clipped parts (StraddlePolicy::clip)
+// or its box cut to each child (StraddlePolicy::both). reference: its
+// bounds within the cell. Empty for a child a clipped triangle misses.
+PartBounds boundsInChildren(const TriangleSoup& soup, std::uint32_t triangle, const Bounds3& reference, int axis,
+                            float position, StraddlePolicy policy);
 
 // The depth limit for N triangles: the options' or 8 + 1.3 log2(N / w) (w
 // the leaf blocks' width, 1 without blocks) plus the options' extra depth.

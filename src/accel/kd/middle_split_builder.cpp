@@ -39,7 +39,7 @@ private:
     Bounds3 below_cell = box, above_cell = box;
     below_cell.hi[axis] = split;
     above_cell.lo[axis] = split;
-    Partition parts = partition(references, axis, split, below_cell, above_cell);
+    Partition parts = partition(references, axis, split);
     // Copying every triangle into both children is no progress either.
     const std::size_t below = parts.below.size(), above = parts.above.size();
     if ((below == references.size() && above == references.size()) || !share.fits(below + above)) {
@@ -62,8 +62,7 @@ private:
   // lies in the lower half when its coordinate is <= split). Otherwise a
   // triangle goes to the side its box reaches into, to both when it
   // crosses the plane, and a triangle lying in the plane goes below.
-  Partition partition(const std::vector<KdReference>& references, int axis, float split,
-                      const Bounds3& below_cell, const Bounds3& above_cell) const {
+  Partition partition(const std::vector<KdReference>& references, int axis, float split) const {
     Partition parts;
     for (const KdReference& r : references) {
       float lo = r.bounds.lo[axis], hi = r.bounds.hi[axis];
@@ -75,18 +74,14 @@ private:
       bool in_below = lo < split || (lo == split && hi == split);
       bool in_above = hi > split;
       if (in_below && in_above) {
-        addClipped(r, below_cell, parts.below);
-        addClipped(r, above_cell, parts.above);
+        const PartBounds bounds = boundsInChildren(soup_, r.triangle, r.bounds, axis, split, options_.straddle);
+        if (!bounds.below.isEmpty()) parts.below.push_back({r.triangle, bounds.below});
+        if (!bounds.above.isEmpty()) parts.above.push_back({r.triangle, bounds.above});
       } else {
         (in_below ? parts.below : parts.above).push_back(r);
       }
     }
     return parts;
-  }
-
-  void addClipped(const KdReference& r, const Bounds3& cell, std::vector<KdReference>& side) const {
-    Bounds3 bounds = boundsInCell(soup_, r.triangle, r.bounds, cell, options_.straddle);
-    if (!bounds.isEmpty()) side.push_back({r.triangle, bounds});
   }
 
   const TriangleSoup& soup_;

@@ -191,7 +191,7 @@ private:
     if (cut_off) {
       cutOffEmptySpace(events, split, count, children);
     } else {
-      partEvents(events, split, count, node, children);
+      partEvents(events, box, split, count, node, children);
     }
     buildChildren(node, split, children, lineage, count, cut_off);
   }
@@ -210,7 +210,7 @@ private:
   // A split with triangles on both sides: each triangle marked below,
   // above or both, the events handed to the children by the marks, and the
   // straddlers kept here or given new events in both.
-  void partEvents(EventLists& events, const Split& split, std::size_t count, std::uint32_t node,
+  void partEvents(EventLists& events, const Bounds3& box, const Split& split, std::size_t count, std::uint32_t node,
                   Children<EventLists>& c) {
     const OneSided one_sided = classify(events[split.axis], split);
     const std::vector<KdReference> here = straddlers(events[0], count - one_sided.below - one_sided.above);
@@ -220,7 +220,7 @@ private:
     if (options_.straddle == StraddlePolicy::node) {
       writer_.setInnerTriangles(node, here);
     } else {
-      addStraddlers(here, c);
+      addStraddlers(here, box, split, c);
     }
   }
 
@@ -544,21 +544,22 @@ private:
 
   // Gives the straddlers new events in both children, from their parts in
   // each cell, sorted and merged in; counts those that reach each cell.
-  void addStraddlers(const std::vector<KdReference>& here, Children<EventLists>& c) {
+  void addStraddlers(const std::vector<KdReference>& here, const Bounds3& box, const Split& split,
+                     Children<EventLists>& c) {
     for (int axis = 0; axis < 3; ++axis) {
       fresh_below_[axis].clear();
       fresh_above_[axis].clear();
     }
     for (const KdReference& r : here) {
-      Bounds3 whole = soup_.bounds(r.triangle);
-      Bounds3 b = boundsInCell(soup_, r.triangle, whole, c.below_cell, options_.straddle);
-      if (!b.isEmpty()) {
-        addEvents(r.triangle, b, fresh_below_);
+      const Bounds3 in_cell = Bounds3::intersection(soup_.bounds(r.triangle), box);
+      const PartBounds parts =
+          boundsInChildren(soup_, r.triangle, in_cell, split.axis, split.position, options_.straddle);
+      if (!parts.below.isEmpty()) {
+        addEvents(r.triangle, parts.below, fresh_below_);
         ++c.below_count;
       }
-      Bounds3 a = boundsInCell(soup_, r.triangle, whole, c.above_cell, options_.straddle);
-      if (!a.isEmpty()) {
-        addEvents(r.triangle, a, fresh_above_);
+      if (!parts.above.isEmpty()) {
+        addEvents(r.triangle, parts.above, fresh_above_);
         ++c.above_count;
       }
     }
@@ -656,10 +657,9 @@ private:
       } else if (options_.straddle == StraddlePolicy::node) {
         here.push_back(r);
       } else {
-        const Bounds3 b = boundsInCell(soup_, r.triangle, r.bounds, c.below_cell, options_.straddle);
-        if (!b.isEmpty()) c.below.push_back({r.triangle, b});
-        const Bounds3 a = boundsInCell(soup_, r.triangle, r.bounds, c.above_cell, options_.straddle);
-        if (!a.isEmpty()) c.above.push_back({r.triangle, a});
+        const PartBounds parts = boundsInChildren(soup_, r.triangle, r.bounds, axis, split.position, options_.straddle);
+        if (!parts.below.isEmpty()) c.below.push_back({r.triangle, parts.below});
+        if (!parts.above.isEmpty()) c.above.push_back({r.triangle, parts.above});
       }
     }
     c.below_count = c.below.size();
