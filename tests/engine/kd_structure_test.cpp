@@ -190,6 +190,29 @@ TEST(KdStructure, TerminationFactorStopsOnTrianglesNoPlaneCanPart) {
   EXPECT_LT(tree.nodes.size(), 1000u);
 }
 
+// Two trees node for node: nodes, references, inner lists, boxes, figures.
+void expectSameTree(const KdTree& a, const KdTree& b) {
+  ASSERT_EQ(a.nodes.size(), b.nodes.size());
+  for (std::size_t i = 0; i < a.nodes.size(); ++i) {
+    EXPECT_EQ(a.nodes[i].bits, b.nodes[i].bits) << "node " << i;
+    EXPECT_EQ(a.nodes[i].first, b.nodes[i].first) << "node " << i;
+  }
+  EXPECT_EQ(a.triangle_indices, b.triangle_indices);
+  ASSERT_EQ(a.inner_lists.size(), b.inner_lists.size());
+  for (std::size_t i = 0; i < a.inner_lists.size(); ++i) {
+    EXPECT_EQ(a.inner_lists[i].first, b.inner_lists[i].first);
+    EXPECT_EQ(a.inner_lists[i].count, b.inner_lists[i].count);
+  }
+  ASSERT_EQ(a.boxes.size(), b.boxes.size());
+  for (std::size_t i = 0; i < a.boxes.size(); ++i)
+    for (int axis = 0; axis < 3; ++axis) {
+      EXPECT_EQ(a.boxes[i].lo[axis], b.boxes[i].lo[axis]);
+      EXPECT_EQ(a.boxes[i].hi[axis], b.boxes[i].hi[axis]);
+    }
+  EXPECT_EQ(a.leaves, b.leaves);
+  EXPECT_EQ(a.max_depth, b.max_depth);
+}
+
 // Subtrees built on other threads are appended where one thread writes
 // them: the same tree, node for node.
 TEST(KdStructure, ParallelBuildGivesTheSameTree) {
@@ -202,29 +225,23 @@ TEST(KdStructure, ParallelBuildGivesTheSameTree) {
     options.bounds = ChildBounds::tight;
     options.binned_above = binned_above;
     options.build_threads = 1;
-    KdTree one = buildKdTree(soup, options);
+    const KdTree one = buildKdTree(soup, options);
     options.build_threads = 4;
-    KdTree four = buildKdTree(soup, options);
-    ASSERT_EQ(one.nodes.size(), four.nodes.size());
-    for (std::size_t i = 0; i < one.nodes.size(); ++i) {
-      EXPECT_EQ(one.nodes[i].bits, four.nodes[i].bits) << "node " << i;
-      EXPECT_EQ(one.nodes[i].first, four.nodes[i].first) << "node " << i;
-    }
-    EXPECT_EQ(one.triangle_indices, four.triangle_indices);
-    ASSERT_EQ(one.inner_lists.size(), four.inner_lists.size());
-    for (std::size_t i = 0; i < one.inner_lists.size(); ++i) {
-      EXPECT_EQ(one.inner_lists[i].first, four.inner_lists[i].first);
-      EXPECT_EQ(one.inner_lists[i].count, four.inner_lists[i].count);
-    }
-    ASSERT_EQ(one.boxes.size(), four.boxes.size());
-    for (std::size_t i = 0; i < one.boxes.size(); ++i)
-      for (int axis = 0; axis < 3; ++axis) {
-        EXPECT_EQ(one.boxes[i].lo[axis], four.boxes[i].lo[axis]);
-        EXPECT_EQ(one.boxes[i].hi[axis], four.boxes[i].hi[axis]);
-      }
-    EXPECT_EQ(one.leaves, four.leaves);
-    EXPECT_EQ(one.max_depth, four.max_depth);
+    expectSameTree(one, buildKdTree(soup, options));
   }
+}
+
+// An empty node is a leaf whatever the leaf size. The child of a split
+// that cuts off empty space reuses the positions its parent tallied, so
+// the empty child, built first where it lies below, must tally none of
+// its own: leaf sizes 0 and 1 give the same tree.
+TEST(KdStructure, EmptyNodesAreLeavesWhateverTheLeafSize) {
+  const TriangleSoup soup(makeTeapot(10));
+  KdTreeOptions options = fastOptions();
+  options.build_threads = 1;
+  const KdTree one = buildKdTree(soup, options);
+  options.leaf_size = 0;
+  expectSameTree(one, buildKdTree(soup, options));
 }
 
 // The SAH's own measure of a tree: the expected cost of a ray through the

@@ -180,7 +180,9 @@ private:
   void buildNode(EventLists& events, const Bounds3& box, Lineage lineage, std::size_t count) {
     std::uint32_t node = writer_.addNode(box);
     Split split;
-    if (count >= options_.leaf_size && lineage.depth < depth_limit_)
+    // An empty node is a leaf whatever the leaf size; nor may it tally its
+    // events: the sibling it was cut off from may be about to use its own.
+    if (count > 0 && count >= options_.leaf_size && lineage.depth < depth_limit_)
       split = bestSplit(events, box, count, lineage.tallied);
     if (!worthSplitting(split, count, lineage)) {
       writer_.makeLeaf(node, trianglesOf(events[0]), lineage.depth);
