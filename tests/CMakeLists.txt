@@ -15,7 +15,8 @@ add_executable(engine_tests
   engine/sah_event_test.cpp
   engine/scene_loader_test.cpp
   engine/teapot_test.cpp
-  engine/test_scenes.cpp)
+  engine/test_scenes.cpp
+  engine/triangle_clipping_test.cpp)
 target_link_libraries(engine_tests PRIVATE kdtrace_engine test_support ZLIB::ZLIB GTest::gtest_main)
 target_link_libraries(engine_tests PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(engine_tests PRIVATE
