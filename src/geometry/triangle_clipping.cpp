@@ -77,35 +77,43 @@ const Polygon& partOn(const Polygon& polygon, int axis, float position, float si
   }
 }
 
-// The polygon's bounds, within the box.
-Bounds3 boundsWithin(const Polygon& polygon, const Bounds3& box) {
+// Rounding moves a crossing by a few units in the last place of the
+// coordinates it is interpolated from: the triangle's, which may be far
+// larger than the box's (a large triangle through a small cell). A margin
+// of many such units on each axis, by which the clipping planes move
+// outwards and the bounds grow, keeps every point of the triangle in its
+// part, even a sliver thinner than the rounding.
+Vec3 roundingMargins(const std::array<Vec3, 3>& triangle, const Bounds3& box) {
+  Vec3 margin;
+  for (int axis = 0; axis < 3; ++axis) {
+    const float magnitude = std::max({std::abs(triangle[0][axis]), std::abs(triangle[1][axis]),
+                                      std::abs(triangle[2][axis]), std::abs(box.lo[axis]), std::abs(box.hi[axis])});
+    margin[axis] = 16 * std::numeric_limits<float>::epsilon() * magnitude;
+  }
+  return margin;
+}
+
+// The polygon's bounds grown by the margins, within the box.
+Bounds3 boundsWithin(const Polygon& polygon, const Bounds3& box, const Vec3& margin) {
   if (polygon.size == 0) return Bounds3();
   Bounds3 bounds;
   for (int i = 0; i < polygon.size; ++i) bounds.extend(polygon.corners[i]);
-  // The crossings are rounded, possibly to just inside the true triangle: a
-  // few units in the last place outwards keep the bounds conservative, and
-  // the box keeps them inside.
-  for (int axis = 0; axis < 3; ++axis) {
-    float margin = 16 * std::numeric_limits<float>::epsilon() *
-                   std::max(std::abs(bounds.lo[axis]), std::abs(bounds.hi[axis]));
-    bounds.lo[axis] -= margin;
-    bounds.hi[axis] += margin;
-  }
-  return Bounds3::intersection(bounds, box);
+  return Bounds3::intersection(Bounds3(bounds.lo - margin, bounds.hi + margin), box);
 }
 
 }  // namespace
 
 PartBounds clippedPartBounds(const std::array<Vec3, 3>& triangle, const Bounds3& box, int axis, float position) {
+  const Vec3 margin = roundingMargins(triangle, box);
   Polygon buffers[2];
-  const Polygon& inside = clipToBox(triangle, box, buffers);
+  const Polygon& inside = clipToBox(triangle, Bounds3(box.lo - margin, box.hi + margin), buffers);
   Bounds3 below_box = box, above_box = box;
   below_box.hi[axis] = position;
   above_box.lo[axis] = position;
   Polygon part;
   PartBounds parts;
-  parts.below = boundsWithin(partOn(inside, axis, position, -1, part), below_box);
-  parts.above = boundsWithin(partOn(inside, axis, position, 1, part), above_box);
+  parts.below = boundsWithin(partOn(inside, axis, position + margin[axis], -1, part), below_box, margin);
+  parts.above = boundsWithin(partOn(inside, axis, position - margin[axis], 1, part), above_box, margin);
   return parts;
 }
 

@@ -13,6 +13,7 @@
 #include "accel/kd/kd_builder.h"
 #include "engine/test_scenes.h"
 #include "geometry/triangle_tests.h"
+#include "scene/teapot.h"
 
 #include <gtest/gtest.h>
 
@@ -80,6 +81,39 @@ TEST_P(KdEquivalence, EveryVariantAnswersAsBruteForce) {
   for (const NamedScene& scene : scenes) {
     std::vector<Ray> rays = differentialRays(scene.soup, 3000, 7);
     withTriangleTest(GetParam(), [&](auto test) {
+      using Test = decltype(test);
+      expectSameAnswers<Test>(scene, rays, referenceAnswers<Test>(scene.soup, rays));
+    });
+  }
+}
+
+// A small object on a floor ten thousand times its size, the floor's two
+// triangles tilted through the object's finely split cells: clipping them
+// to such a cell rounds by the floor's magnitude, not the cell's, and a
+// part rounded too small would lose the floor from a cell the ray crosses
+// it in. Rays from around the object, aimed into it.
+TEST(KdEquivalenceOnAFloor, EveryVariantFindsALargeFloorThroughSmallCells) {
+  NamedScene scene{"teapot on a floor", TriangleSoup(makeTeapot(10))};
+  Bounds3 object;
+  for (const auto& corners : scene.soup.corners)
+    for (const Vec3& p : corners) object.extend(p);
+  const Vec3 centre = (object.lo + object.hi) * 0.5f;
+  const float half = 1e6f;
+  const auto floor = [&](float x, float y) { return Vec3(x, y, centre.z + 0.31f * (x - centre.x) + 0.17f * (y - centre.y)); };
+  const Vec3 a = floor(centre.x - half, centre.y - half), b = floor(centre.x + half, centre.y - half),
+             c = floor(centre.x + half, centre.y + half), d = floor(centre.x - half, centre.y + half);
+  scene.soup.corners.push_back({a, b, c});
+  scene.soup.corners.push_back({a, c, d});
+  std::mt19937 random(3);
+  const Vec3 margin = object.extent();
+  const Bounds3 around(object.lo - margin, object.hi + margin);
+  std::vector<Ray> rays;
+  for (int i = 0; i < 4000; ++i) {
+    const Vec3 origin = randomPoint(random, around);
+    rays.push_back({origin, randomPoint(random, object) - origin});
+  }
+  for (TriangleTestKind kind : {TriangleTestKind::optimized, TriangleTestKind::moller_trumbore}) {
+    withTriangleTest(kind, [&](auto test) {
       using Test = decltype(test);
       expectSameAnswers<Test>(scene, rays, referenceAnswers<Test>(scene.soup, rays));
     });
