@@ -87,7 +87,7 @@ TEST_P(KdEquivalence, EveryVariantAnswersAsBruteForce) {
   }
 }
 
-// A small object on a floor ten thousand times its size, the floor's two
+// A small object on a floor some 10^5 times its size, the floor's two
 // triangles tilted through the object's finely split cells: clipping them
 // to such a cell rounds by the floor's magnitude, not the cell's, and a
 // part rounded too small would lose the floor from a cell the ray crosses

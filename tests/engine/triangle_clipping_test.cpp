@@ -78,5 +78,48 @@ TEST(TriangleClipping, PartBoundsHoldEveryPointOfTheirSide) {
   }
 }
 
+// A large triangle through a small box (a floor through the cells of a
+// small object), near the origin and far from it: a crossing rounds by
+// units of the triangle's coordinates, not the box's, and the parts must
+// still hold every point of the triangle in the box. Points are taken near
+// a point of the triangle inside the box, in double precision.
+TEST(TriangleClipping, PartBoundsHoldALargeTrianglesPointsInASmallBox) {
+  struct Case {
+    float size, box, offset;
+  };
+  for (const Case& c : {Case{1000, 1e-3f, 0}, Case{1000, 1e-6f, 0}, Case{10, 1e-2f, 1e6f}}) {
+    SCOPED_TRACE("triangle " + std::to_string(c.size) + ", box " + std::to_string(c.box) + " at " +
+                 std::to_string(c.offset));
+    std::mt19937 random(5);
+    std::uniform_real_distribution<float> unit(0, 1), large(-c.size, c.size);
+    const Vec3 origin{c.offset, c.offset, c.offset};
+    const Bounds3 box(origin, origin + Vec3{c.box, c.box, c.box});
+    int failures = 0;
+    for (int trial = 0; trial < 5000 && failures < 5; ++trial) {
+      const Vec3 inside = origin + Vec3{unit(random), unit(random), unit(random)} * c.box;
+      const Vec3 a = origin + Vec3{large(random), large(random), large(random)};
+      const Vec3 b = origin + Vec3{large(random), large(random), large(random)};
+      const float u = 0.3f, v = 0.3f;
+      const Vec3 e = (inside - a * u - b * v) * (1 / (1 - u - v));  // so that inside lies on the triangle
+      const int axis = trial % 3;
+      const float position = box.lo[axis] + unit(random) * c.box;
+      const PartBounds parts = clippedPartBounds({a, b, e}, box, axis, position);
+      Bounds3 below_half = box, above_half = box;
+      below_half.hi[axis] = position;
+      above_half.lo[axis] = position;
+      const double spread = double(c.box) / c.size;
+      for (int sample = 0; sample < 20; ++sample) {
+        const double su = u + (unit(random) - 0.5) * spread, sv = v + (unit(random) - 0.5) * spread;
+        const double sw = 1 - su - sv;
+        Vec3 p;
+        for (int k = 0; k < 3; ++k) p[k] = static_cast<float>(sw * e[k] + su * a[k] + sv * b[k]);
+        const bool lost = (contains(below_half, p) && !contains(parts.below, p)) ||
+                          (contains(above_half, p) && !contains(parts.above, p));
+        if (lost && ++failures <= 5) ADD_FAILURE() << "trial " << trial << ": a point of the triangle is outside its part";
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace kdtrace::testing
