@@ -87,23 +87,9 @@ TEST_P(KdEquivalence, EveryVariantAnswersAsBruteForce) {
   }
 }
 
-// A small object on a floor some 10^5 times its size, the floor's two
-// triangles tilted through the object's finely split cells: clipping them
-// to such a cell rounds by the floor's magnitude, not the cell's, and a
-// part rounded too small would lose the floor from a cell the ray crosses
-// it in. Rays from around the object, aimed into it.
-TEST(KdEquivalenceOnAFloor, EveryVariantFindsALargeFloorThroughSmallCells) {
-  NamedScene scene{"teapot on a floor", TriangleSoup(makeTeapot(10))};
-  Bounds3 object;
-  for (const auto& corners : scene.soup.corners)
-    for (const Vec3& p : corners) object.extend(p);
-  const Vec3 centre = (object.lo + object.hi) * 0.5f;
-  const float half = 1e6f;
-  const auto floor = [&](float x, float y) { return Vec3(x, y, centre.z + 0.31f * (x - centre.x) + 0.17f * (y - centre.y)); };
-  const Vec3 a = floor(centre.x - half, centre.y - half), b = floor(centre.x + half, centre.y - half),
-             c = floor(centre.x + half, centre.y + half), d = floor(centre.x - half, centre.y + half);
-  scene.soup.corners.push_back({a, b, c});
-  scene.soup.corners.push_back({a, c, d});
+// 4,000 rays from around the object, aimed into it, through every variant
+// with the optimised and the Möller-Trumbore test.
+void expectSameAnswersOnRaysInto(const Bounds3& object, const NamedScene& scene) {
   std::mt19937 random(3);
   const Vec3 margin = object.extent();
   const Bounds3 around(object.lo - margin, object.hi + margin);
@@ -118,6 +104,43 @@ TEST(KdEquivalenceOnAFloor, EveryVariantFindsALargeFloorThroughSmallCells) {
       expectSameAnswers<Test>(scene, rays, referenceAnswers<Test>(scene.soup, rays));
     });
   }
+}
+
+// A small object on a floor some 10^5 times its size, the floor's two
+// triangles tilted through the object's finely split cells: clipping them
+// to such a cell rounds by the floor's magnitude, not the cell's, and a
+// part rounded too small would lose the floor from a cell the ray crosses
+// it in.
+TEST(KdEquivalenceOnAFloor, EveryVariantFindsALargeFloorThroughSmallCells) {
+  NamedScene scene{"teapot on a floor", TriangleSoup(makeTeapot(10))};
+  Bounds3 object;
+  for (const auto& corners : scene.soup.corners)
+    for (const Vec3& p : corners) object.extend(p);
+  const Vec3 centre = (object.lo + object.hi) * 0.5f;
+  const float half = 1e6f;
+  const auto floor = [&](float x, float y) { return Vec3(x, y, centre.z + 0.31f * (x - centre.x) + 0.17f * (y - centre.y)); };
+  const Vec3 a = floor(centre.x - half, centre.y - half), b = floor(centre.x + half, centre.y - half),
+             c = floor(centre.x + half, centre.y + half), d = floor(centre.x - half, centre.y + half);
+  scene.soup.corners.push_back({a, b, c});
+  scene.soup.corners.push_back({a, c, d});
+  expectSameAnswersOnRaysInto(object, scene);
+}
+
+// A small object with a few triangles some 10^25 away: the scene's box is
+// too wide for its areas to be floats, yet the SAH must still split the
+// object finely (it measures such a box in a larger unit), and every
+// variant must answer as brute force.
+TEST(KdEquivalenceBeyondTheBox, EveryVariantAnswersWithTrianglesFarAway) {
+  NamedScene scene{"teapot with far triangles", TriangleSoup(makeTeapot(10))};
+  Bounds3 object;
+  for (const auto& corners : scene.soup.corners)
+    for (const Vec3& p : corners) object.extend(p);
+  const float far = 1e25f;
+  scene.soup.corners.push_back({Vec3(far, far, far), Vec3(far, -far, far), Vec3(-far, far, far)});
+  scene.soup.corners.push_back({Vec3(-far, -far, -far), Vec3(far, -far, -far), Vec3(-far, far, -far)});
+  const KdTree tree = buildKdTree(scene.soup, fastOptions());
+  EXPECT_GT(tree.leaves, 1000u) << "the SAH did not split the object";
+  expectSameAnswersOnRaysInto(object, scene);
 }
 
 INSTANTIATE_TEST_SUITE_P(Tests, KdEquivalence,

@@ -20,6 +20,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <future>
 #include <limits>
 #include <stdexcept>
@@ -70,20 +71,32 @@ public:
         traversal_cost_(options.traversal_cost), intersection_cost_(options.intersection_cost),
         leaf_tests_(options.leafTestCount()) {
     // A child's area is 2 (d1 d2 + length (d1 + d2)), d1 and d2 the extents
-    // across the axis.
-    const Vec3 extent = box.extent();
+    // across the axis. Areas overflow for boxes wider than about 1e19 (and
+    // their inverses for boxes narrower than about 1e-19); the SAH needs
+    // only their ratios, so such a box is measured in units of the power of
+    // two next above its widest extent (an exact scaling). Other boxes keep
+    // the unit 1: their costs are bit for bit those of the plain formulas.
+    Vec3 extent = box.extent();
+    float area = box.surfaceArea();
+    if (!std::isfinite(area) || area < std::numeric_limits<float>::min()) {
+      int exponent = 0;
+      std::frexp(std::max({extent.x, extent.y, extent.z}), &exponent);
+      unit_inverse_ = std::ldexp(1.0f, -exponent);
+      extent = extent * unit_inverse_;
+      area = Bounds3(Vec3(), extent).surfaceArea();
+    }
     const float d1 = extent[(axis + 1) % 3], d2 = extent[(axis + 2) % 3];
     across_ = d1 * d2;
     around_ = d1 + d2;
-    inverse_area_ = 1 / box.surfaceArea();
+    inverse_area_ = 1 / area;
   }
 
   // Counts as 32-bit integers (the build takes fewer than 2^30 triangles),
   // which SIMD converts to floats, so that a sweep's positions are costed
   // several at once.
   float operator()(float position, std::int32_t below, std::int32_t above) const {
-    const float p_below = 2 * (across_ + (position - lo_) * around_) * inverse_area_;
-    const float p_above = 2 * (across_ + (hi_ - position) * around_) * inverse_area_;
+    const float p_below = 2 * (across_ + (position - lo_) * unit_inverse_ * around_) * inverse_area_;
+    const float p_above = 2 * (across_ + (hi_ - position) * unit_inverse_ * around_) * inverse_area_;
     // With straddle=node the straddlers stay here and are tested whenever
     // the node is visited; otherwise they count on both sides.
     const std::int32_t straddling = (below + above - count_) & straddlers_stay_;
@@ -105,6 +118,7 @@ private:
   float empty_bonus_;  // the factor for a split cutting off empty space
   float traversal_cost_, intersection_cost_;
   KdTreeOptions::LeafTestCount leaf_tests_;
+  float unit_inverse_ = 1;  // the box's unit of length, inverted: 1 but for vast boxes
   float across_, around_, inverse_area_;
 };
 
@@ -632,7 +646,12 @@ private:
       for (std::size_t k = 1; k < bins; ++k) {
         below += begins[axis * bins + k - 1];
         above -= ends[axis * bins + k - 1];
-        const float position = lo + extent * static_cast<float>(k) / static_cast<float>(bins);
+        // The boundary's offset, k bins of the extent; for a box beyond
+        // about 1e35, extent * k overflows, and the bins' fraction is
+        // taken first.
+        const float offset = extent * static_cast<float>(k);
+        const float position = std::isfinite(offset) ? lo + offset / static_cast<float>(bins)
+                                                     : lo + extent * (static_cast<float>(k) / static_cast<float>(bins));
         if (!(lo < position && position < box.hi[axis])) continue;
         const float c = cost(position, below, above);
         if (c < best.cost) best = {axis, position, true, c, below, above};
