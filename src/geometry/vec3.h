@@ -1,6 +1,7 @@
 #pragma once
 // A three-component vector of floats: points, directions and normals.
 
+#include <algorithm>
 #include <cmath>
 
 namespace kdtrace {
@@ -33,7 +34,17 @@ constexpr Vec3 cross(const Vec3& a, const Vec3& b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
 
-inline float length(const Vec3& v) { return std::sqrt(dot(v, v)); }
+// sqrt(dot(v, v)), unless the squares overflow or underflow (components
+// beyond about 1e19, or all below about 1e-19): then v is scaled by its
+// largest component first.
+inline float length(const Vec3& v) {
+  const float l = std::sqrt(dot(v, v));
+  if (std::isfinite(l) && (l > 0 || (v.x == 0 && v.y == 0 && v.z == 0))) return l;
+  const float m = std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+  if (!(m > 0) || !std::isfinite(m)) return l;
+  const Vec3 w{v.x / m, v.y / m, v.z / m};
+  return m * std::sqrt(dot(w, w));
+}
 
 // The unit vector along v; the zero vector stays zero.
 inline Vec3 normalize(const Vec3& v) {

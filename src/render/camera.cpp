@@ -9,6 +9,7 @@ Camera Camera::course(int width, int height) {
   const Vec3 centre(0.05f, 1.0f, 100), up(0, 1.6f, 0), right(1.6f, 0, 0);
   Camera camera;
   camera.eye_ = Vec3(0.05f, 1.0f, 200);
+  camera.anchor_ = camera.eye_;
   camera.upper_left_ = centre - right + up;
   camera.right_step_ = normalize(right) * (2 * length(right) / static_cast<float>(width));
   camera.down_step_ = normalize(up * -1) * (2 * length(up) / static_cast<float>(height));
@@ -26,9 +27,10 @@ Camera Camera::lookAt(const Vec3& eye, const Vec3& target, const Vec3& up, float
   camera.eye_ = eye;
   camera.right_step_ = right * (2 * half_width / static_cast<float>(width));
   camera.down_step_ = true_up * (-2 * half_height / static_cast<float>(height));
-  // The plane at distance 1; half a pixel in, so that pixels are sampled at their centres.
-  camera.upper_left_ = eye + forward - right * half_width + true_up * half_height +
-                       (camera.right_step_ + camera.down_step_) * 0.5f;
+  // Towards the plane at distance 1; half a pixel in, so that pixels are
+  // sampled at their centres.
+  camera.upper_left_ =
+      forward - right * half_width + true_up * half_height + (camera.right_step_ + camera.down_step_) * 0.5f;
   return camera;
 }
 

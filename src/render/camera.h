@@ -21,8 +21,7 @@ public:
   static Camera framing(const Bounds3& box, int width, int height);
 
   Ray primaryRay(int x, int y) const {
-    return {eye_, upper_left_ + right_step_ * static_cast<float>(x) +
-                      down_step_ * static_cast<float>(y) - eye_};
+    return {eye_, upper_left_ + right_step_ * static_cast<float>(x) + down_step_ * static_cast<float>(y) - anchor_};
   }
 
   const Vec3& eye() const { return eye_; }
@@ -31,7 +30,15 @@ public:
   Vec3 viewDirection() const { return normalize(cross(upDirection(), rightDirection())); }
 
 private:
-  Vec3 eye_, upper_left_, right_step_, down_step_;
+  Vec3 eye_;
+  // The upper-left pixel's sample less anchor_ is the first ray's
+  // direction. The course's camera keeps the course's arithmetic: a point
+  // of the view plane less the eye. A look-at camera holds the direction
+  // itself, anchored at zero, so that its rays keep their precision far
+  // from the origin (a view plane at distance 1 from an eye at 1e5 would
+  // round to steps of a hundredth).
+  Vec3 upper_left_, anchor_;
+  Vec3 right_step_, down_step_;
 };
 
 }  // namespace kdtrace

@@ -3,10 +3,13 @@
 
 #include "accel/accelerator.h"
 #include "engine/test_scenes.h"
+#include "render/camera.h"
 #include "render/renderer.h"
 #include "scene/teapot.h"
 
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 namespace kdtrace::testing {
 namespace {
@@ -42,6 +45,32 @@ std::vector<AcceleratorChoice> ladder() {
   quickest.binned_above = 1024;
   add("+ upper levels binned (the bench's tree)", quickest);
   return choices;
+}
+
+// A look-at camera holds its rays' directions, not a view plane one unit
+// from the eye: framing a box moved 1e5 from the origin gives the rays of
+// the box at the origin (a plane next to an eye at 1e5 rounds to steps of
+// a hundredth), and a box 10^25 across is framed at all (its diagonal's
+// square is beyond the float range).
+TEST(Camera, FramingKeepsItsRaysFarFromTheOriginAndForVastBoxes) {
+  const Bounds3 box(Vec3(-1, -1, -1), Vec3(1, 2, 1));
+  const Vec3 offset(1e5f, 1e5f, 1e5f);
+  const Camera near = Camera::framing(box, 64, 64);
+  const Camera far = Camera::framing(Bounds3(box.lo + offset, box.hi + offset), 64, 64);
+  for (int y = 0; y < 64; y += 9)
+    for (int x = 0; x < 64; x += 9) {
+      const Vec3 a = normalize(near.primaryRay(x, y).direction), b = normalize(far.primaryRay(x, y).direction);
+      EXPECT_GT(dot(a, b), 1 - 1e-6f) << "pixel " << x << ", " << y;
+    }
+  const Camera vast = Camera::framing(Bounds3(Vec3(-1e25f, -1e25f, -1e25f), Vec3(1e25f, 1e25f, 1e25f)), 64, 64);
+  const Ray ray = vast.primaryRay(32, 32);
+  for (int axis = 0; axis < 3; ++axis) {
+    EXPECT_TRUE(std::isfinite(ray.origin[axis]));
+    EXPECT_TRUE(std::isfinite(ray.direction[axis]));
+  }
+  EXPECT_GT(length(ray.origin), 1e25f);
+  EXPECT_NEAR(length(Vec3(3e25f, 4e25f, 0)) / 5e25f, 1, 1e-6);
+  EXPECT_NEAR(length(Vec3(3e-25f, 4e-25f, 0)) / 5e-25f, 1, 1e-6);
 }
 
 TEST(Render, EveryAcceleratorGivesBruteForcesImageOnTheCourseScene) {
