@@ -212,6 +212,7 @@ nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments&
   std::vector<std::vector<double>> embree_builds(counts);
 #endif
   const bool with_engine = contains(a.systems, "kdtrace");
+  [[maybe_unused]] const bool with_embree = contains(a.systems, "embree");  // used only with Embree
   for (std::size_t i = 0; i < counts; ++i) {
     for (int run = 0; run < a.runs; ++run) {
       if (with_engine) {
@@ -221,7 +222,7 @@ nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments&
         engine_builds[i].push_back(engines[i]->tree().build_seconds);
       }
 #ifdef KDTRACE_HAVE_EMBREE
-      if (contains(a.systems, "embree")) {
+      if (with_embree) {
         embree[i] = std::make_unique<EmbreeScene>(scene.mesh, a.threads[i]);
         embree_builds[i].push_back(embree[i]->buildSeconds());
       }

@@ -87,6 +87,12 @@ TEST_P(KdEquivalence, EveryVariantAnswersAsBruteForce) {
   }
 }
 
+Bounds3 boxOf(const TriangleSoup& soup) {
+  Bounds3 box;
+  for (std::size_t i = 0; i < soup.size(); ++i) box.extend(soup.bounds(i));
+  return box;
+}
+
 // 4,000 rays from around the object, aimed into it, through every variant
 // with the optimised and the Möller-Trumbore test.
 void expectSameAnswersOnRaysInto(const Bounds3& object, const NamedScene& scene) {
@@ -113,9 +119,7 @@ void expectSameAnswersOnRaysInto(const Bounds3& object, const NamedScene& scene)
 // it in.
 TEST(KdEquivalenceOnAFloor, EveryVariantFindsALargeFloorThroughSmallCells) {
   NamedScene scene{"teapot on a floor", TriangleSoup(makeTeapot(10))};
-  Bounds3 object;
-  for (const auto& corners : scene.soup.corners)
-    for (const Vec3& p : corners) object.extend(p);
+  const Bounds3 object = boxOf(scene.soup);
   const Vec3 centre = (object.lo + object.hi) * 0.5f;
   const float half = 1e6f;
   const auto floor = [&](float x, float y) { return Vec3(x, y, centre.z + 0.31f * (x - centre.x) + 0.17f * (y - centre.y)); };
@@ -132,9 +136,7 @@ TEST(KdEquivalenceOnAFloor, EveryVariantFindsALargeFloorThroughSmallCells) {
 // variant must answer as brute force.
 TEST(KdEquivalenceBeyondTheBox, EveryVariantAnswersWithTrianglesFarAway) {
   NamedScene scene{"teapot with far triangles", TriangleSoup(makeTeapot(10))};
-  Bounds3 object;
-  for (const auto& corners : scene.soup.corners)
-    for (const Vec3& p : corners) object.extend(p);
+  const Bounds3 object = boxOf(scene.soup);
   const float far = 1e25f;
   scene.soup.corners.push_back({Vec3(far, far, far), Vec3(far, -far, far), Vec3(-far, far, far)});
   scene.soup.corners.push_back({Vec3(-far, -far, -far), Vec3(far, -far, -far), Vec3(-far, far, -far)});

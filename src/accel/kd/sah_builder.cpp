@@ -641,17 +641,18 @@ private:
     for (int axis = 0; axis < 3; ++axis) {
       if (!(scale[axis] > 0)) continue;
       const float lo = box.lo[axis], extent = box.hi[axis] - box.lo[axis];
+      const float n = static_cast<float>(bins);
+      // Boundary k lies k bins of the extent in: extent * k / n, unless the
+      // box is so wide (beyond about 1e35) that extent * n overflows; then
+      // the bins' fraction is taken first.
+      const bool vast = !std::isfinite(extent * n);
       const SplitCost cost(options_, box, axis, count);
       std::size_t below = 0, above = count;
       for (std::size_t k = 1; k < bins; ++k) {
         below += begins[axis * bins + k - 1];
         above -= ends[axis * bins + k - 1];
-        // The boundary's offset, k bins of the extent; for a box beyond
-        // about 1e35, extent * k overflows, and the bins' fraction is
-        // taken first.
-        const float offset = extent * static_cast<float>(k);
-        const float position = std::isfinite(offset) ? lo + offset / static_cast<float>(bins)
-                                                     : lo + extent * (static_cast<float>(k) / static_cast<float>(bins));
+        const float f = static_cast<float>(k);
+        const float position = vast ? lo + extent * (f / n) : lo + extent * f / n;
         if (!(lo < position && position < box.hi[axis])) continue;
         const float c = cost(position, below, above);
         if (c < best.cost) best = {axis, position, true, c, below, above};
