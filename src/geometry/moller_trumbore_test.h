@@ -26,9 +26,12 @@ struct RayLanes {
 // e2 = c - a): t and the weights of b (u) and c (v). A lane hits where
 // u, v >= 0, u + v <= 1 and 0 <= t <= t_max. No test of the determinant
 // is needed: a zero one makes u or v infinite or NaN, which fail them.
+// Always inlined: as a call, GCC passes its eight-wide lanes through memory
+// (a packet's test of one triangle took a third more instructions).
 template <typename Lanes>
-auto intersect(const RayLanes<Lanes>& ray, const LaneVector<Lanes>& a, const LaneVector<Lanes>& e1,
-                const LaneVector<Lanes>& e2, Lanes t_max, Lanes& t, Lanes& u, Lanes& v) {
+[[gnu::always_inline]] inline auto intersect(const RayLanes<Lanes>& ray, const LaneVector<Lanes>& a,
+                                             const LaneVector<Lanes>& e1, const LaneVector<Lanes>& e2, Lanes t_max,
+                                             Lanes& t, Lanes& u, Lanes& v) {
   const LaneVector<Lanes> p = cross(ray.direction, e2);
   const Lanes inverse_determinant = Lanes::broadcast(1) / dot(e1, p);
   const LaneVector<Lanes> s = minus(ray.origin, a);
@@ -98,10 +101,12 @@ struct MollerTrumboreTest {
 
 // The test for a packet of rays against one triangle (corner a, edges e1 =
 // b - a, e2 = c - a), lane for lane the single ray's: the lanes that hit as
-// a mask, with t and the weights of a (u) and b (v).
+// a mask, with t and the weights of a (u) and b (v). Always inlined, as
+// intersect is.
 template <typename Lanes>
-Lanes intersectMollerTrumborePacket(const RayPacket<Lanes>& ray, const Vec3& a, const Vec3& e1, const Vec3& e2,
-                                    Lanes t_max, Lanes& t, Lanes& u, Lanes& v) {
+[[gnu::always_inline]] inline Lanes intersectMollerTrumborePacket(const RayPacket<Lanes>& ray, const Vec3& a,
+                                                                  const Vec3& e1, const Vec3& e2, Lanes t_max, Lanes& t,
+                                                                  Lanes& u, Lanes& v) {
   const moller_trumbore::RayLanes<Lanes> lanes{{ray.ox, ray.oy, ray.oz}, {ray.dx, ray.dy, ray.dz}};
   Lanes weight_b, weight_c;
   const Lanes mask =

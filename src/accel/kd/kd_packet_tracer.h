@@ -297,9 +297,12 @@ private:
     }
   }
 
-  // The packet test of a triangle from its corners in the soup.
+  // The packet test of a triangle from its corners in the soup. These
+  // tests are always inlined into the loop over a leaf's triangles: GCC
+  // otherwise calls them, passing the lanes through memory.
   auto fromCorners(const RayPacket<Lanes>& ray) const {
-    return [this, &ray](std::uint32_t, std::uint32_t triangle, Lanes t_max, Lanes& t, Lanes& u, Lanes& v) {
+    return [this, &ray](std::uint32_t, std::uint32_t triangle, Lanes t_max, Lanes& t, Lanes& u, Lanes& v)
+               __attribute__((always_inline)) {
       const auto& c = soup_.corners[triangle];
       if constexpr (std::is_same_v<Test, MollerTrumboreTest>)
         return intersectMollerTrumborePacket(ray, c[0], c[1] - c[0], c[2] - c[0], t_max, t, u, v);
@@ -313,7 +316,7 @@ private:
   template <typename BlockLanes>
   auto fromBlocks(const RayPacket<Lanes>& ray) const {
     return [&blocks = tree_.leafBlocks(BlockLanes()), &ray](std::uint32_t k, std::uint32_t, Lanes t_max, Lanes& t,
-                                                            Lanes& u, Lanes& v) {
+                                                            Lanes& u, Lanes& v) __attribute__((always_inline)) {
       const TriangleBlock<BlockLanes>& block = blocks[k / BlockLanes::kWidth];
       const int lane = static_cast<int>(k % BlockLanes::kWidth);
       return intersectMollerTrumborePacket(ray, block.corner(lane), block.edge1(lane), block.edge2(lane), t_max, t, u,
