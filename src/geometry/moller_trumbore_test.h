@@ -26,8 +26,9 @@ struct RayLanes {
 // e2 = c - a): t and the weights of b (u) and c (v). A lane hits where
 // u, v >= 0, u + v <= 1 and 0 <= t <= t_max. No test of the determinant
 // is needed: a zero one makes u or v infinite or NaN, which fail them.
-// Always inlined: as a call, GCC passes its eight-wide lanes through memory
-// (a packet's test of one triangle took a third more instructions).
+// Always inlined: where GCC judged a caller too large it called the test,
+// passing eight-wide lanes and results through memory (a test program's
+// packets of eight took a third more instructions so).
 template <typename Lanes>
 [[gnu::always_inline]] inline auto intersect(const RayLanes<Lanes>& ray, const LaneVector<Lanes>& a,
                                              const LaneVector<Lanes>& e1, const LaneVector<Lanes>& e2, Lanes t_max,

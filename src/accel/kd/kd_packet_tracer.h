@@ -298,8 +298,9 @@ private:
   }
 
   // The packet test of a triangle from its corners in the soup. These
-  // tests are always inlined into the loop over a leaf's triangles: GCC
-  // otherwise calls them, passing the lanes through memory.
+  // tests are always inlined into the loop over a leaf's triangles (GCC's
+  // attribute, the one a lambda takes): GCC otherwise may call them,
+  // passing the lanes through memory.
   auto fromCorners(const RayPacket<Lanes>& ray) const {
     return [this, &ray](std::uint32_t, std::uint32_t triangle, Lanes t_max, Lanes& t, Lanes& u, Lanes& v)
                __attribute__((always_inline)) {
