@@ -5,7 +5,10 @@
 // event when the box is flat on that axis). The events are sorted once; a
 // node finds its best plane with one sweep per axis, and hands its sorted
 // events down to its children by a stable split, so that only the events of
-// triangles that straddle the plane are made anew and sorted.
+// triangles that straddle the plane are made anew and sorted, and of those
+// only the ones a straddler's part in the child does not share with its box
+// in the node (59 % are shared on the 1.6 M teapot: clipping a triangle
+// changes its box on some axes only).
 //
 // The loops over a node's events decide nothing by branches on the events:
 // where the events fall is what a processor cannot predict, and a
@@ -23,9 +26,11 @@
 #include <cmath>
 #include <future>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <type_traits>
 
 #include <immintrin.h>
 
@@ -122,7 +127,20 @@ private:
   float across_, around_, inverse_area_;
 };
 
-enum Side : std::uint8_t { kBelow, kAbove, kBoth };
+// What becomes of a triangle's events in a node when it is split: a bit
+// for each axis, kind (start or planar, end) and child (keptBit), set
+// where the child keeps the node's event. A triangle below the plane keeps
+// all its events below, one above all above; a straddler (kBoth) keeps
+// those its parts share with its box in the node (partStraddlers), none
+// where it stays in the node (straddle=node).
+using Fate = std::uint16_t;
+constexpr Fate kBelow = 0x555, kAbove = 0xAAA, kBoth = 0;
+
+// The bit of a Fate that keeps a node's event for a child (0 below, 1
+// above): its start or planar event, or its end event, on the axis.
+constexpr unsigned keptBit(int axis, bool end, unsigned child) {
+  return static_cast<unsigned>(axis) * 4 + (end ? 2 : 0) + child;
+}
 
 // a where the condition holds, else b, computed without a branch. The
 // build's loops decide by how events fall, which a processor cannot
@@ -148,7 +166,8 @@ public:
   // Forks a thread for the above child at depths below fork_levels.
   SahBuilder(const TriangleSoup& soup, const KdTreeOptions& options, unsigned fork_levels)
       : soup_(soup), options_(options), writer_(options),
-        depth_limit_(depthLimit(options, soup.size())), fork_levels_(fork_levels), side_(soup.size(), kBoth) {}
+        depth_limit_(depthLimit(options, soup.size())), fork_levels_(fork_levels), fate_(soup.size(), kBoth),
+        node_boxes_(new Bounds3[soup.size()]) {}
 
   KdTree build() {
     Bounds3 scene_box;
@@ -177,6 +196,12 @@ private:
     return triangles;
   }
 
+  // A straddler's parts in the two children.
+  struct StraddlerParts {
+    std::uint32_t triangle;
+    PartBounds parts;
+  };
+
   // A split node's two children before they are built: their events or
   // references, cells and triangle counts.
   template <typename Triangles>
@@ -188,6 +213,9 @@ private:
     Triangles below, above;
     Bounds3 below_cell, above_cell;
     std::size_t below_count = 0, above_count = 0;
+    // The straddlers' boxes in each child (event nodes), which become
+    // their boxes in the node (node_boxes_) as each child is built.
+    std::vector<StraddlerParts> straddler_parts;
   };
 
   // count: the node's triangles.
@@ -232,11 +260,16 @@ private:
     const std::vector<KdReference> here = straddlers(events[0], count - one_sided.below - one_sided.above);
     c.below_count = one_sided.below;
     c.above_count = one_sided.above;
-    distribute(events, one_sided, here.size(), c.below, c.above);
     if (options_.straddle == StraddlePolicy::node) {
+      distribute(events, one_sided, here.size(), c.below, c.above);
       writer_.setInnerTriangles(node, here);
     } else {
-      addStraddlers(here, box, split, c);
+      partStraddlers(here, box, split, c);
+      distribute(events, one_sided, here.size(), c.below, c.above);
+      for (int axis = 0; axis < 3; ++axis) {
+        mergeInto(fresh_below_[axis], c.below[axis]);
+        mergeInto(fresh_above_[axis], c.above[axis]);
+      }
     }
   }
 
@@ -286,14 +319,18 @@ private:
     if (lineage.depth < fork_levels_ && count >= kParallelTriangles) {
       auto above_subtree = std::async(std::launch::async, [this, &c, l = child(c.above_count, false)] {
         SahBuilder builder(soup_, options_, fork_levels_);
+        if constexpr (std::is_same_v<Triangles, EventLists>) builder.rememberBoxes(c.above);
         builder.buildChild(c.above, c.above_cell, l, c.above_count);
         return builder.writer_.subtree();
       });
+      enterChild(c.straddler_parts, &PartBounds::below);
       buildChild(c.below, c.below_cell, child(c.below_count), c.below_count);
       above_node = writer_.appendSubtree(above_subtree.get());
     } else {
+      enterChild(c.straddler_parts, &PartBounds::below);
       buildChild(c.below, c.below_cell, child(c.below_count), c.below_count);
       above_node = writer_.nodeCount();
+      enterChild(c.straddler_parts, &PartBounds::above);
       buildChild(c.above, c.above_cell, child(c.above_count), c.above_count);
     }
     writer_.makeInner(node, split.axis, split.position, above_node);
@@ -497,7 +534,7 @@ private:
   };
 
   // Marks each of the node's triangles below, above or on both sides of
-  // the split (side_), from its events on the split's axis, where each
+  // the split (fate_), from its events on the split's axis, where each
   // triangle's start comes before its end: a start at or beyond the plane
   // puts it above, an end up to the plane below, a start before the plane
   // and an end beyond it on both. Written without branches on the events.
@@ -512,8 +549,8 @@ private:
       const bool lying = type == kPlanar;
       const bool below = (lying & planar_below) | ((type == kEnd) & (p <= plane));
       const bool above = (lying & !planar_below) | ((type == kStart) & (p >= plane));
-      const std::uint8_t unchanged = pick<std::uint8_t>(type == kStart, kBoth, side_[triangle]);
-      side_[triangle] = static_cast<Side>(pick<std::uint8_t>(below, kBelow, pick<std::uint8_t>(above, kAbove, unchanged)));
+      const Fate unchanged = pick<Fate>(type == kStart, kBoth, fate_[triangle]);
+      fate_[triangle] = pick<Fate>(below, kBelow, pick<Fate>(above, kAbove, unchanged));
       one_sided.below += below;
       one_sided.above += above;
     }
@@ -526,7 +563,7 @@ private:
     std::size_t k = 0;
     for (const Event& e : list) {
       here[k].triangle = e.triangle();
-      k += (e.type() != kEnd) & (side_[e.triangle()] == kBoth);
+      k += (e.type() != kEnd) & (fate_[e.triangle()] == kBoth);
     }
     here.resize(count);
     return here;
@@ -546,11 +583,11 @@ private:
       Event* b = below[axis].data();
       Event* a = above[axis].data();
       for (const Event& e : events[axis]) {
-        const Side side = side_[e.triangle()];
+        const unsigned kept = fate_[e.triangle()] >> keptBit(axis, e.type() == kEnd, 0);
         *b = e;
         *a = e;
-        b += side == kBelow;
-        a += side == kAbove;
+        b += kept & 1;
+        a += (kept >> 1) & 1;
       }
       below[axis].resize(static_cast<std::size_t>(b - below[axis].data()));
       above[axis].resize(static_cast<std::size_t>(a - above[axis].data()));
@@ -558,38 +595,87 @@ private:
     }
   }
 
-  // Gives the straddlers new events in both children, from their parts in
-  // each cell, sorted and merged in; counts those that reach each cell.
-  void addStraddlers(const std::vector<KdReference>& here, const Bounds3& box, const Split& split,
-                     Children<EventLists>& c) {
+  // Works out the straddlers' parts in both children and marks, in fate_,
+  // which of a straddler's events in the node are its part's too (a clip
+  // changes a box on some axes only: most are); the others' replacements
+  // become new events (fresh_below_, fresh_above_) to be merged in. Counts
+  // the straddlers that reach each cell.
+  void partStraddlers(const std::vector<KdReference>& here, const Bounds3& box, const Split& split,
+                      Children<EventLists>& c) {
     for (int axis = 0; axis < 3; ++axis) {
       fresh_below_[axis].clear();
       fresh_above_[axis].clear();
     }
+    c.straddler_parts.clear();
     for (const KdReference& r : here) {
       const Bounds3 in_cell = Bounds3::intersection(soup_.bounds(r.triangle), box);
       const PartBounds parts =
           boundsInChildren(soup_, r.triangle, in_cell, split.axis, split.position, options_.straddle);
+      const Bounds3& node_box = node_boxes_[r.triangle];
+      Fate kept = kBoth;
       if (!parts.below.isEmpty()) {
-        addEvents(r.triangle, parts.below, fresh_below_);
+        kept |= addPartEvents(r.triangle, parts.below, node_box, fresh_below_, 0);
         ++c.below_count;
       }
       if (!parts.above.isEmpty()) {
-        addEvents(r.triangle, parts.above, fresh_above_);
+        kept |= addPartEvents(r.triangle, parts.above, node_box, fresh_above_, 1);
         ++c.above_count;
       }
-    }
-    for (int axis = 0; axis < 3; ++axis) {
-      mergeInto(fresh_below_[axis], c.below[axis]);
-      mergeInto(fresh_above_[axis], c.above[axis]);
+      fate_[r.triangle] = kept;
+      c.straddler_parts.push_back({r.triangle, parts});
     }
   }
 
+  // Appends the events of a part that the node's events for the triangle
+  // (its box there, node_box) do not already hold, and returns the bits of
+  // those that it does. An event is held where it has the same position
+  // and kind: a start or end where both boxes span the axis, a planar
+  // event where both are flat.
+  static Fate addPartEvents(std::uint32_t triangle, const Bounds3& part, const Bounds3& node_box,
+                            std::array<std::vector<Event>, 3>& fresh, unsigned child) {
+    Fate kept = kBoth;
+    for (int axis = 0; axis < 3; ++axis) {
+      const bool flat = part.lo[axis] == part.hi[axis];
+      const bool node_flat = node_box.lo[axis] == node_box.hi[axis];
+      const bool keep_first = flat == node_flat && part.lo[axis] == node_box.lo[axis];
+      const bool keep_end = !flat && !node_flat && part.hi[axis] == node_box.hi[axis];
+      kept |= static_cast<Fate>(keep_first << keptBit(axis, false, child) |
+                                keep_end << keptBit(axis, true, child));
+      if (flat) {
+        if (!keep_first) fresh[axis].push_back({part.lo[axis], triangle, kPlanar});
+      } else {
+        if (!keep_first) fresh[axis].push_back({part.lo[axis], triangle, kStart});
+        if (!keep_end) fresh[axis].push_back({part.hi[axis], triangle, kEnd});
+      }
+    }
+    return kept;
+  }
+
+  // Before a child is built: the straddlers' boxes there become their boxes
+  // in the node (the others' are the same in the child as in its parent).
+  void enterChild(const std::vector<StraddlerParts>& straddlers, Bounds3 PartBounds::*side) {
+    for (const StraddlerParts& p : straddlers) node_boxes_[p.triangle] = p.parts.*side;
+  }
+
+  // A builder taking over a subtree: each triangle's box in its root, from
+  // the root's events.
+  void rememberBoxes(const EventLists& events) {
+    for (int axis = 0; axis < 3; ++axis)
+      for (const Event& e : events[axis]) {
+        Bounds3& b = node_boxes_[e.triangle()];
+        if (e.type() != kEnd) b.lo[axis] = e.position();
+        if (e.type() != kStart) b.hi[axis] = e.position();
+      }
+  }
+
   // The events of references in the order of their triangles, sorted.
-  static EventLists eventsOf(const std::vector<KdReference>& references) {
+  EventLists eventsOf(const std::vector<KdReference>& references) {
     EventLists events;
     for (auto& list : events) list = EventList(2 * references.size());
-    for (const KdReference& r : references) addEvents(r.triangle, r.bounds, events);
+    for (const KdReference& r : references) {
+      addEvents(r.triangle, r.bounds, events);
+      node_boxes_[r.triangle] = r.bounds;
+    }
     for (auto& list : events) list.sortFromTriangleOrder();
     return events;
   }
@@ -707,7 +793,9 @@ private:
   KdTreeWriter writer_;
   unsigned depth_limit_;
   unsigned fork_levels_;
-  std::vector<Side> side_;  // per triangle, valid for the node being split
+  std::vector<Fate> fate_;  // per triangle, valid for the node being split
+  // Per triangle: its box in the node being built (event nodes).
+  std::unique_ptr<Bounds3[]> node_boxes_;
   std::vector<std::uint32_t> bins_;  // the binned SAH's counts, reused node after node
   // The sweep's positions on each axis, from [1] ([0] holds zero counts),
   // and how many: the last node's, until another node's are tallied.
