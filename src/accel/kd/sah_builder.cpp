@@ -603,8 +603,8 @@ private:
   void partStraddlers(const std::vector<KdReference>& here, const Bounds3& box, const Split& split,
                       Children<EventLists>& c) {
     for (int axis = 0; axis < 3; ++axis) {
-      fresh_below_[axis].clear();
-      fresh_above_[axis].clear();
+      fresh_below_[axis].clear(2 * here.size());
+      fresh_above_[axis].clear(2 * here.size());
     }
     c.straddler_parts.clear();
     for (const KdReference& r : here) {
@@ -630,9 +630,10 @@ private:
   // (its box there, node_box) do not already hold, and returns the bits of
   // those that it does. An event is held where it has the same position
   // and kind: a start or end where both boxes span the axis, a planar
-  // event where both are flat.
+  // event where both are flat. Both of the part's events are written and
+  // kept by advancing past them, as distribute() does, without a branch.
   static Fate addPartEvents(std::uint32_t triangle, const Bounds3& part, const Bounds3& node_box,
-                            std::array<std::vector<Event>, 3>& fresh, unsigned child) {
+                            EventLists& fresh, unsigned child) {
     Fate kept = kBoth;
     for (int axis = 0; axis < 3; ++axis) {
       const bool flat = part.lo[axis] == part.hi[axis];
@@ -641,12 +642,13 @@ private:
       const bool keep_end = !flat && !node_flat && part.hi[axis] == node_box.hi[axis];
       kept |= static_cast<Fate>(keep_first << keptBit(axis, false, child) |
                                 keep_end << keptBit(axis, true, child));
-      if (flat) {
-        if (!keep_first) fresh[axis].push_back({part.lo[axis], triangle, kPlanar});
-      } else {
-        if (!keep_first) fresh[axis].push_back({part.lo[axis], triangle, kStart});
-        if (!keep_end) fresh[axis].push_back({part.hi[axis], triangle, kEnd});
-      }
+      EventList& list = fresh[axis];
+      Event* out = list.data() + list.size();
+      *out = Event(part.lo[axis], triangle, flat ? kPlanar : kStart);
+      out += !keep_first;
+      *out = Event(part.hi[axis], triangle, kEnd);
+      out += !flat & !keep_end;
+      list.resize(static_cast<std::size_t>(out - list.data()));
     }
     return kept;
   }
@@ -777,8 +779,8 @@ private:
   // Sorts the fresh events and merges them into the sorted list in place,
   // from the back (the list has room for them). No two events are equal: a
   // straddler's old events stayed behind.
-  static void mergeInto(std::vector<Event>& fresh, EventList& list) {
-    std::sort(fresh.begin(), fresh.end());
+  static void mergeInto(EventList& fresh, EventList& list) {
+    std::sort(fresh.data(), fresh.data() + fresh.size());
     std::size_t i = list.size(), j = fresh.size();
     Event* out = list.data();
     list.resize(i + j);
@@ -802,7 +804,7 @@ private:
   std::array<std::vector<Position>, 3> positions_;
   std::array<std::size_t, 3> position_counts_{};
   std::vector<float> costs_;         // and the cost of a split at each
-  std::array<std::vector<Event>, 3> fresh_below_, fresh_above_;  // the straddlers' new events, reused node after node
+  EventLists fresh_below_, fresh_above_;  // the straddlers' new events, reused node after node
 };
 
 }  // namespace

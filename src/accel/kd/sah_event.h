@@ -82,6 +82,12 @@ public:
   const Event& back() const { return events_[size_ - 1]; }
 
   void push_back(const Event& e) { events_[size_++] = e; }
+  // Empties the list, keeping its buffer if it has room for capacity
+  // events (a list reused node after node).
+  void clear(std::size_t capacity) {
+    if (capacity_ < capacity) *this = EventList(capacity);
+    size_ = 0;
+  }
   // Sets the size after writing through data(); at most the capacity.
   void resize(std::size_t size) { size_ = size; }
 
