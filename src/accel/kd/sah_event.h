@@ -107,21 +107,23 @@ inline void EventList::sortFromTriangleOrder() {
   // No counts to clear for a list in order already (the empty space a
   // binned split cuts off has no events).
   if (size_ < 2) return;
-  // Digits of 11, 11 and 12 bits above the triangle's 30.
+  // Digits of 11, 11 and 12 bits above the triangle's 30, each with its
+  // own counts (the prefix sums run over a digit's buckets only).
   constexpr int kShifts[3] = {30, 41, 52};
-  constexpr std::size_t kBuckets = 1 << 12;
-  std::unique_ptr<std::size_t[]> counts(new std::size_t[3 * kBuckets]());
+  constexpr std::size_t kBuckets[3] = {1 << 11, 1 << 11, 1 << 12};
+  constexpr std::size_t kFirstBucket[3] = {0, kBuckets[0], kBuckets[0] + kBuckets[1]};
+  std::unique_ptr<std::size_t[]> counts(new std::size_t[kFirstBucket[2] + kBuckets[2]]());
   const auto digit = [&](const Event& e, int pass) {
-    return static_cast<std::size_t>(e.key() >> kShifts[pass]) & (kBuckets - 1);
+    return static_cast<std::size_t>(e.key() >> kShifts[pass]) & (kBuckets[pass] - 1);
   };
   for (std::size_t i = 0; i < size_; ++i)
-    for (int pass = 0; pass < 3; ++pass) ++counts[pass * kBuckets + digit(events_[i], pass)];
+    for (int pass = 0; pass < 3; ++pass) ++counts[kFirstBucket[pass] + digit(events_[i], pass)];
   std::unique_ptr<Event[]> sorted(new Event[capacity_ + 1]);
   for (int pass = 0; pass < 3; ++pass) {
-    std::size_t* bucket = &counts[pass * kBuckets];
+    std::size_t* bucket = &counts[kFirstBucket[pass]];
     if (size_ == 0 || bucket[digit(events_[0], pass)] == size_) continue;  // one digit for all: in order
     std::size_t start = 0;
-    for (std::size_t b = 0; b < kBuckets; ++b) {
+    for (std::size_t b = 0; b < kBuckets[pass]; ++b) {
       const std::size_t n = bucket[b];
       bucket[b] = start;
       start += n;
