@@ -484,21 +484,35 @@ private:
       const PlaneCosts c = planeCosts(cost, p, k, n);
       costs[k] = std::min(c.planar_below, c.planar_above);
     }
-    std::size_t cheapest = end;
-    float cheapest_cost = best.cost;
-    for (std::size_t k = first; k < end; ++k) {
-      if (costs[k] < cheapest_cost) {
-        cheapest_cost = costs[k];
-        cheapest = k;
-      }
-    }
-    if (cheapest == end) return;
+    const float cheapest_cost = cheapestOf(costs + first, costs + end, best.cost);
+    if (!(cheapest_cost < best.cost)) return;
+    std::size_t cheapest = first;
+    while (costs[cheapest] != cheapest_cost) ++cheapest;  // the first of equals
     const PlaneCosts c = planeCosts(cost, p, cheapest, n);
     const std::size_t below = p[cheapest].started, planar = p[cheapest + 1].planar - p[cheapest].planar,
                       above = count - p[cheapest + 1].ended;
     const bool below_side = c.planar_below <= c.planar_above;
     best = {axis, Event::positionOf(p[cheapest + 1].key), below_side, cheapest_cost,
             below + (below_side ? planar : 0), above + (below_side ? 0 : planar)};
+  }
+
+  // The least of the costs and bound: by SSE minima over eight lanes (four
+  // at a time in two registers, as one would make each wait for the one
+  // before), where a comparison per cost made the search for the least a
+  // quarter of the sweep. min(cost, least) keeps least where cost is NaN,
+  // as a comparison does.
+  static float cheapestOf(const float* begin, const float* end, float bound) {
+    __m128 least0 = _mm_set1_ps(bound), least1 = least0;
+    const float* c = begin;
+    for (; c + 8 <= end; c += 8) {
+      least0 = _mm_min_ps(_mm_loadu_ps(c), least0);
+      least1 = _mm_min_ps(_mm_loadu_ps(c + 4), least1);
+    }
+    alignas(16) float lanes[4];
+    _mm_store_ps(lanes, _mm_min_ps(least0, least1));
+    float least = std::min({lanes[0], lanes[1], lanes[2], lanes[3]});
+    for (; c < end; ++c) least = *c < least ? *c : least;
+    return least;
   }
 
   // The counts of a split at the middle key, from the last position up to
