@@ -253,7 +253,8 @@ private:
 
   // A split with triangles on both sides: each triangle marked below,
   // above or both, the events handed to the children by the marks, and the
-  // straddlers kept here or given new events in both.
+  // straddlers kept here or given their parts' events in both (those the
+  // node holds already handed down, the others made and merged in).
   void partEvents(EventLists& events, const Bounds3& box, const Split& split, std::size_t count, std::uint32_t node,
                   Children<EventLists>& c) {
     const OneSided one_sided = classify(events[split.axis], split);
@@ -585,9 +586,9 @@ private:
 
   // Splits the node's sorted events between the children, keeping their
   // order, and frees the node's. Each event is written to both children
-  // and kept by the one its triangle's side names, if any. The children's
-  // lists have room for the straddlers' new events (at most two per axis
-  // each).
+  // and kept by those its triangle's fate names (a straddler's by the
+  // children whose part shares it). The children's lists have room for the
+  // straddlers' new events (with the kept ones at most two per axis each).
   void distribute(EventLists& events, const OneSided& one_sided, std::size_t straddlers, EventLists& below,
                   EventLists& above) const {
     const std::size_t room = options_.straddle == StraddlePolicy::node ? 0 : 2 * straddlers;
