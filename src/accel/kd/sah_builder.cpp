@@ -718,25 +718,34 @@ private:
     // in two copies: neighbouring triangles mostly fall into the same bins,
     // and one copy would make each count wait for the one before.
     bins_.assign(12 * bins, 0);
-    const float last_bin = static_cast<float>(bins - 1);
-    const auto bin = [&](float x, int axis) {
-      // Clamped so that rounding, and NaN from an extent beyond the float
-      // range, stay in the bins: by the max and min instructions (max gives
-      // its second operand, 0, for NaN) and converted through 32 bits, since
-      // GCC makes branches of a conditional clamp and of a conversion to
-      // size_t, two for every coordinate of every reference.
-      const __m128 b = _mm_set_ss((x - box.lo[axis]) * scale[axis]);
-      const float clamped = _mm_cvtss_f32(_mm_min_ss(_mm_max_ss(b, _mm_setzero_ps()), _mm_set_ss(last_bin)));
-      return axis * bins + static_cast<std::uint32_t>(static_cast<std::int32_t>(clamped));
+    // Each reference's six bins at once, in two SSE registers: its lower
+    // corner (x, y, z, and the upper x, unused) and its upper corner (the
+    // lower z, unused, and x, y, z), each loaded from within its box. The
+    // bin is the scalar formula's lane by lane: the offset over the bin
+    // width, clamped so that rounding, and NaN from an extent beyond the
+    // float range, stay in the bins (max gives its second operand, 0, for
+    // NaN), truncated. Ends count 3 * bins after the starts.
+    const auto lanes = [](float a, float b, float c, float d) { return _mm_setr_ps(a, b, c, d); };
+    const __m128 low_origin = lanes(box.lo.x, box.lo.y, box.lo.z, 0);
+    const __m128 high_origin = lanes(0, box.lo.x, box.lo.y, box.lo.z);
+    const __m128 low_scale = lanes(scale.x, scale.y, scale.z, 0);
+    const __m128 high_scale = lanes(0, scale.x, scale.y, scale.z);
+    const __m128 last_bin = _mm_set1_ps(static_cast<float>(bins - 1));
+    const auto b32 = static_cast<std::int32_t>(bins);
+    const __m128i low_offset = _mm_setr_epi32(0, b32, 2 * b32, 0);
+    const __m128i high_offset = _mm_setr_epi32(0, 3 * b32, 4 * b32, 5 * b32);
+    const auto binsOf = [&](const float* corner, __m128 origin, __m128 scale_lanes, __m128i offset) {
+      const __m128 t = _mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(corner), origin), scale_lanes);
+      return _mm_add_epi32(_mm_cvttps_epi32(_mm_min_ps(_mm_max_ps(t, _mm_setzero_ps()), last_bin)), offset);
     };
     for (std::size_t i = 0; i < references.size(); ++i) {
-      std::uint32_t* begins = bins_.data() + (i & 1) * 6 * bins;
-      std::uint32_t* ends = begins + 3 * bins;
+      std::uint32_t* counts = bins_.data() + (i & 1) * 6 * bins;
       const Bounds3& b = references[i].bounds;
-      for (int axis = 0; axis < 3; ++axis) {
-        ++begins[bin(b.lo[axis], axis)];
-        ++ends[bin(b.hi[axis], axis)];
-      }
+      alignas(16) std::uint32_t low[4], high[4];
+      _mm_store_si128(reinterpret_cast<__m128i*>(low), binsOf(&b.lo.x, low_origin, low_scale, low_offset));
+      _mm_store_si128(reinterpret_cast<__m128i*>(high), binsOf(&b.lo.z, high_origin, high_scale, high_offset));
+      ++counts[low[0]], ++counts[low[1]], ++counts[low[2]];
+      ++counts[high[1]], ++counts[high[2]], ++counts[high[3]];
     }
     for (std::size_t k = 0; k < 6 * bins; ++k) bins_[k] += bins_[6 * bins + k];
     const std::uint32_t* begins = bins_.data();
