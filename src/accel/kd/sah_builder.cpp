@@ -24,6 +24,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <future>
 #include <limits>
 #include <memory>
@@ -725,11 +726,12 @@ private:
     // width, clamped so that rounding, and NaN from an extent beyond the
     // float range, stay in the bins (max gives its second operand, 0, for
     // NaN), truncated. Ends count 3 * bins after the starts.
-    const auto lanes = [](float a, float b, float c, float d) { return _mm_setr_ps(a, b, c, d); };
-    const __m128 low_origin = lanes(box.lo.x, box.lo.y, box.lo.z, 0);
-    const __m128 high_origin = lanes(0, box.lo.x, box.lo.y, box.lo.z);
-    const __m128 low_scale = lanes(scale.x, scale.y, scale.z, 0);
-    const __m128 high_scale = lanes(0, scale.x, scale.y, scale.z);
+    static_assert(sizeof(Vec3) == 3 * sizeof(float) && offsetof(Bounds3, hi) == sizeof(Vec3),
+                  "a box's six bounds lie in a row");
+    const __m128 low_origin = _mm_setr_ps(box.lo.x, box.lo.y, box.lo.z, 0);
+    const __m128 high_origin = _mm_setr_ps(0, box.lo.x, box.lo.y, box.lo.z);
+    const __m128 low_scale = _mm_setr_ps(scale.x, scale.y, scale.z, 0);
+    const __m128 high_scale = _mm_setr_ps(0, scale.x, scale.y, scale.z);
     const __m128 last_bin = _mm_set1_ps(static_cast<float>(bins - 1));
     const auto b32 = static_cast<std::int32_t>(bins);
     const __m128i low_offset = _mm_setr_epi32(0, b32, 2 * b32, 0);
