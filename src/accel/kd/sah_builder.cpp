@@ -804,7 +804,7 @@ private:
 
   // Sorts the fresh events and merges them into the sorted list in place,
   // from the back (the list has room for them). No two events are equal: a
-  // straddler's old events stayed behind.
+  // straddler's fresh events are those of its part the list does not hold.
   static void mergeInto(EventList& fresh, EventList& list) {
     std::sort(fresh.data(), fresh.data() + fresh.size());
     std::size_t i = list.size(), j = fresh.size();

@@ -121,7 +121,7 @@ inline void EventList::sortFromTriangleOrder() {
   std::unique_ptr<Event[]> sorted(new Event[capacity_ + 1]);
   for (int pass = 0; pass < 3; ++pass) {
     std::size_t* bucket = &counts[kFirstBucket[pass]];
-    if (size_ == 0 || bucket[digit(events_[0], pass)] == size_) continue;  // one digit for all: in order
+    if (bucket[digit(events_[0], pass)] == size_) continue;  // one digit for all: in order
     std::size_t start = 0;
     for (std::size_t b = 0; b < kBuckets[pass]; ++b) {
       const std::size_t n = bucket[b];
