@@ -13,6 +13,7 @@ add_executable(engine_tests
   engine/kdtrace_command_test.cpp
   engine/render_test.cpp
   engine/sah_event_test.cpp
+  engine/sah_positions_test.cpp
   engine/scene_loader_test.cpp
   engine/teapot_test.cpp
   engine/test_scenes.cpp

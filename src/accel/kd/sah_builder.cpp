@@ -20,6 +20,7 @@
 #include "accel/kd/kd_build_support.h"
 #include "accel/kd/kd_builder.h"
 #include "accel/kd/sah_event.h"
+#include "accel/kd/sah_positions.h"
 
 #include <algorithm>
 #include <array>
@@ -128,6 +129,106 @@ private:
   float across_, around_, inverse_area_;
 };
 
+// The binned SAH: each reference's box counted where it begins and where
+// it ends among bins per axis over the node's box, and the cost of a split
+// at each boundary between bins, with the triangles beginning in the bins
+// before it below and those ending in the bins after it above. A triangle
+// ending exactly at a boundary counts on both sides, which errs towards the
+// cost of the split, never below it. A node has a bin for every two
+// references, at most kMaxBins: costing the boundaries should not take
+// longer than counting the references.
+class BinCounts {
+public:
+  static constexpr std::size_t kMaxBins = 1024;
+
+  static std::size_t binsFor(std::size_t count) { return std::min(kMaxBins, std::max<std::size_t>(count / 2, 2)); }
+  std::size_t bins() const { return bins_; }
+
+  // Empties the bins and lays them over a node's box, as many as count
+  // references have.
+  void reset(const Bounds3& box, std::size_t count) {
+    bins_ = binsFor(count);
+    added_ = 0;
+    counts_.assign(12 * bins_, 0);
+    for (int axis = 0; axis < 3; ++axis) {
+      const float extent = box.hi[axis] - box.lo[axis];
+      scale_[axis] = extent > 0 ? static_cast<float>(bins_) / extent : 0;
+    }
+    low_origin_ = _mm_setr_ps(box.lo.x, box.lo.y, box.lo.z, 0);
+    high_origin_ = _mm_setr_ps(0, box.lo.x, box.lo.y, box.lo.z);
+    low_scale_ = _mm_setr_ps(scale_.x, scale_.y, scale_.z, 0);
+    high_scale_ = _mm_setr_ps(0, scale_.x, scale_.y, scale_.z);
+    last_bin_ = _mm_set1_ps(static_cast<float>(bins_ - 1));
+    const auto b32 = static_cast<std::int32_t>(bins_);
+    low_offset_ = _mm_setr_epi32(0, b32, 2 * b32, 0);
+    high_offset_ = _mm_setr_epi32(0, 3 * b32, 4 * b32, 5 * b32);
+  }
+
+  // Counts a reference's box. References are counted alternately in two
+  // copies of the bins: neighbouring triangles mostly fall into the same
+  // bins, and one copy would make each count wait for the one before. A
+  // box's six bins are worked out at once, in two SSE registers: its lower
+  // corner (x, y, z, and the upper x, unused) and its upper corner (the
+  // lower z, unused, and x, y, z), each loaded from within the box. The bin
+  // is the scalar formula's lane by lane: the offset over the bin width,
+  // clamped so that rounding, and NaN from an extent beyond the float
+  // range, stay in the bins (max gives its second operand, 0, for NaN),
+  // truncated. Ends count 3 * bins after the starts.
+  void add(const Bounds3& b) {
+    static_assert(sizeof(Vec3) == 3 * sizeof(float) && offsetof(Bounds3, hi) == sizeof(Vec3),
+                  "a box's six bounds lie in a row");
+    std::uint32_t* counts = counts_.data() + (added_++ & 1) * 6 * bins_;
+    alignas(16) std::uint32_t low[4], high[4];
+    _mm_store_si128(reinterpret_cast<__m128i*>(low), binsOf(&b.lo.x, low_origin_, low_scale_, low_offset_));
+    _mm_store_si128(reinterpret_cast<__m128i*>(high), binsOf(&b.lo.z, high_origin_, high_scale_, high_offset_));
+    ++counts[low[0]], ++counts[low[1]], ++counts[low[2]];
+    ++counts[high[1]], ++counts[high[2]], ++counts[high[3]];
+  }
+
+  // The cheapest split at a boundary, of count references counted over box.
+  Split bestSplit(const KdTreeOptions& options, const Bounds3& box, std::size_t count) {
+    for (std::size_t k = 0; k < 6 * bins_; ++k) counts_[k] += counts_[6 * bins_ + k];
+    const std::uint32_t* begins = counts_.data();
+    const std::uint32_t* ends = counts_.data() + 3 * bins_;
+    Split best;
+    for (int axis = 0; axis < 3; ++axis) {
+      if (!(scale_[axis] > 0)) continue;
+      const float lo = box.lo[axis], extent = box.hi[axis] - box.lo[axis];
+      const float n = static_cast<float>(bins_);
+      // Boundary k lies k bins of the extent in: extent * k / n, unless the
+      // box is so wide (beyond about 1e35) that extent * n overflows; then
+      // the bins' fraction is taken first.
+      const bool vast = !std::isfinite(extent * n);
+      const SplitCost cost(options, box, axis, count);
+      std::size_t below = 0, above = count;
+      for (std::size_t k = 1; k < bins_; ++k) {
+        below += begins[axis * bins_ + k - 1];
+        above -= ends[axis * bins_ + k - 1];
+        const float f = static_cast<float>(k);
+        const float position = vast ? lo + extent * (f / n) : lo + extent * f / n;
+        if (!(lo < position && position < box.hi[axis])) continue;
+        const float c = cost(position, below, above);
+        if (c < best.cost) best = {axis, position, true, c, below, above};
+      }
+    }
+    return best;
+  }
+
+private:
+  __m128i binsOf(const float* corner, __m128 origin, __m128 scale, __m128i offset) const {
+    const __m128 t = _mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(corner), origin), scale);
+    return _mm_add_epi32(_mm_cvttps_epi32(_mm_min_ps(_mm_max_ps(t, _mm_setzero_ps()), last_bin_)), offset);
+  }
+
+  std::size_t bins_ = 0;
+  std::size_t added_ = 0;
+  Vec3 scale_;
+  __m128 low_origin_, high_origin_, low_scale_, high_scale_, last_bin_;
+  __m128i low_offset_, high_offset_;
+  // Per copy, the begins of each axis, then the ends.
+  std::vector<std::uint32_t> counts_;
+};
+
 // What becomes of a triangle's events in a node when it is split: a bit
 // for each axis, kind (start or planar, end) and child (keptBit), set
 // where the child keeps the node's event. A triangle below the plane keeps
@@ -159,9 +260,6 @@ constexpr unsigned kCostlySplits = 6;
 // handing them to another costs more than it saves.
 constexpr std::size_t kParallelTriangles = 4096;
 
-// Bins per axis of the binned SAH (KdTreeOptions::binned_above), at most.
-constexpr std::size_t kMaxBins = 1024;
-
 class SahBuilder {
 public:
   // Forks a thread for the above child at depths below fork_levels.
@@ -173,7 +271,8 @@ public:
   KdTree build() {
     Bounds3 scene_box;
     std::vector<KdReference> references = initialReferences(soup_, scene_box);
-    buildBinnedNode(references, scene_box, Lineage{0, 0, ReferenceShare::whole(soup_.size())});
+    BinCounts uncounted;
+    buildBinnedNode(references, scene_box, Lineage{0, 0, ReferenceShare::whole(soup_.size())}, uncounted);
     return writer_.finish();
   }
 
@@ -217,6 +316,10 @@ private:
     // The straddlers' boxes in each child (event nodes), which become
     // their boxes in the node (node_boxes_) as each child is built.
     std::vector<StraddlerParts> straddler_parts;
+    // Each child's references counted into its bins as they were
+    // partitioned (binned nodes; empty where the child is not to be binned
+    // over its cell), which spares the child a pass over them.
+    BinCounts below_bins, above_bins;
   };
 
   // count: the node's triangles.
@@ -280,7 +383,9 @@ private:
   // and sorted, and its subtree is built from them. The references are in
   // the order of their triangles (initialReferences makes them so and
   // partitioning keeps it), as sortFromTriangleOrder needs.
-  void buildBinnedNode(std::vector<KdReference>& references, const Bounds3& box, Lineage lineage) {
+  // counted: the references counted into bins over box (or empty).
+  void buildBinnedNode(std::vector<KdReference>& references, const Bounds3& box, Lineage lineage,
+                       BinCounts& counted) {
     const std::size_t count = references.size();
     if (options_.binned_above == 0 || count < options_.binned_above) {
       EventLists events = eventsOf(references);
@@ -290,14 +395,14 @@ private:
     }
     std::uint32_t node = writer_.addNode(box);
     Split split;
-    if (count >= options_.leaf_size && lineage.depth < depth_limit_) split = bestBinnedSplit(references, box, count);
+    if (count >= options_.leaf_size && lineage.depth < depth_limit_) split = bestBinnedSplit(references, box, count, counted);
     if (!worthSplitting(split, count, lineage)) {
       writer_.makeLeaf(node, references, lineage.depth);
       return;
     }
     Children<std::vector<KdReference>> children(box, split);
     std::vector<KdReference> here;
-    partition(references, split, children, here);
+    partition(references, split, lineage.depth + 1, children, here);
     std::vector<KdReference>().swap(references);
     writer_.setInnerTriangles(node, here);
     buildChildren(node, split, children, lineage, count);
@@ -322,18 +427,18 @@ private:
       auto above_subtree = std::async(std::launch::async, [this, &c, l = child(c.above_count, false)] {
         SahBuilder builder(soup_, options_, fork_levels_);
         if constexpr (std::is_same_v<Triangles, EventLists>) builder.rememberBoxes(c.above);
-        builder.buildChild(c.above, c.above_cell, l, c.above_count);
+        builder.buildChild(c.above, c.above_cell, l, c.above_count, c.above_bins);
         return builder.writer_.subtree();
       });
       enterChild(c.straddler_parts, &PartBounds::below);
-      buildChild(c.below, c.below_cell, child(c.below_count), c.below_count);
+      buildChild(c.below, c.below_cell, child(c.below_count), c.below_count, c.below_bins);
       above_node = writer_.appendSubtree(above_subtree.get());
     } else {
       enterChild(c.straddler_parts, &PartBounds::below);
-      buildChild(c.below, c.below_cell, child(c.below_count), c.below_count);
+      buildChild(c.below, c.below_cell, child(c.below_count), c.below_count, c.below_bins);
       above_node = writer_.nodeCount();
       enterChild(c.straddler_parts, &PartBounds::above);
-      buildChild(c.above, c.above_cell, child(c.above_count), c.above_count);
+      buildChild(c.above, c.above_cell, child(c.above_count), c.above_count, c.above_bins);
     }
     writer_.makeInner(node, split.axis, split.position, above_node);
   }
@@ -354,7 +459,7 @@ private:
     return split.cost < options_.termination_factor * leaf_cost && lineage.costly_splits <= kCostlySplits;
   }
 
-  void buildChild(EventLists& events, const Bounds3& cell, Lineage lineage, std::size_t count) {
+  void buildChild(EventLists& events, const Bounds3& cell, Lineage lineage, std::size_t count, BinCounts&) {
     Bounds3 box = cell;
     if (options_.bounds == ChildBounds::tight) {
       // The events are sorted: each axis's first and last give the box.
@@ -367,9 +472,10 @@ private:
     buildNode(events, box, lineage, count);
   }
 
-  void buildChild(std::vector<KdReference>& references, const Bounds3& cell, Lineage lineage, std::size_t) {
+  void buildChild(std::vector<KdReference>& references, const Bounds3& cell, Lineage lineage, std::size_t,
+                  BinCounts& counted) {
     const Bounds3 box = options_.bounds == ChildBounds::tight ? tightBox(references, cell) : cell;
-    buildBinnedNode(references, box, lineage);
+    buildBinnedNode(references, box, lineage, counted);
   }
 
   // The references the children hold between them when below and above
@@ -379,18 +485,6 @@ private:
     if (options_.straddle == StraddlePolicy::node) return 2 * count - below - above;
     return below + above;
   }
-
-  // A position on one axis where events lie, and the sweep's running
-  // counts up to and at it. Each triangle has one start or planar event and
-  // one end or planar event, and at a position ends come before planars
-  // before starts; so the counts before a position are those through the
-  // one before it.
-  struct Position {
-    std::uint32_t key;
-    std::uint32_t started;  // start and planar events up to and at it
-    std::uint32_t planar;   // planar events up to and at it
-    std::uint32_t ended;    // end and planar events up to and at it
-  };
 
   // The counts of a split at the middle of an axis, with the sides
   // classify() assigns: triangles lying in the plane below.
@@ -409,61 +503,25 @@ private:
     const float middle = 0.5f * (box.lo[middle_axis] + box.hi[middle_axis]);
     MiddleCounts at_middle;
     for (int axis = 0; axis < 3; ++axis) {
-      if (!tallied) position_counts_[axis] = tallyPositions(events[axis], positions_[axis]);
-      sweep(position_counts_[axis], box, axis, count, best);
+      if (!tallied) positions_[axis].tally(events[axis]);
+      sweep(positions_[axis], box, axis, count, best);
       if (axis == middle_axis) at_middle = middleCounts(axis, Event::keyOf(middle), count);
     }
     if (count > 1) considerMiddle(box, middle_axis, middle, count, at_middle, best);
     return best;
   }
 
-  // The sweep's first pass: the axis's positions and their counts (into
-  // positions), returned as their number. Every event writes the running
-  // counts through it to its position's record and moves on to the next
-  // record only where the position changes, so that the last event at a
-  // position leaves the counts up to and at it: no branch depends on how
-  // the events fall, and the counts are plain running sums.
-  static std::size_t tallyPositions(const EventList& list, std::vector<Position>& positions) {
-    const std::size_t n = list.size();
-    if (positions.size() < n + 2) positions.resize(n + 2);
-    positions[0] = {0, 0, 0, 0};  // the counts before the first position
-    Position* out = positions.data() + 1;
-    std::uint32_t started = 0, planar = 0, ended = 0;
-    const auto count = [&](std::size_t i) {
-      const EventType type = list[i].type();
-      started += type != kEnd;
-      planar += type == kPlanar;
-      ended += type != kStart;
-    };
-    // Each event's key read once: as the next one's, then as its own.
-    std::uint32_t key = n > 0 ? list[0].positionKey() : 0;
-    for (std::size_t i = 0; i + 1 < n; ++i) {
-      const std::uint32_t next_key = list[i + 1].positionKey();
-      count(i);
-      *out = {key, started, planar, ended};
-      out += next_key != key;
-      key = next_key;
-    }
-    if (n > 0) {
-      count(n - 1);
-      *out++ = {key, started, planar, ended};
-    }
-    return static_cast<std::size_t>(out - (positions.data() + 1));
-  }
-
-  // The costs of a split at position k (positions_[axis][k + 1]) with the
-  // triangles lying in it below and above. Below a position's plane lie
-  // the triangles started before it, above it those not ended at it.
+  // The costs of a split at position k with the triangles lying in it
+  // below and above. Below a position's plane lie the triangles started
+  // before it, above it those not ended at it.
   struct PlaneCosts {
     float planar_below, planar_above;
   };
-  static PlaneCosts planeCosts(const SplitCost& cost, const Position* p, std::size_t k, std::int32_t count) {
-    const Position& here = p[k + 1];
-    const Position& before = p[k];
-    const float position = Event::positionOf(here.key);
-    const auto below = static_cast<std::int32_t>(before.started);
-    const auto planar = static_cast<std::int32_t>(here.planar - before.planar);
-    const auto above = count - static_cast<std::int32_t>(here.ended);
+  static PlaneCosts planeCosts(const SplitCost& cost, const PositionCounts& p, std::ptrdiff_t k, std::int32_t count) {
+    const float position = Event::positionOf(p.key(k));
+    const auto below = static_cast<std::int32_t>(p.started(k - 1));
+    const auto planar = static_cast<std::int32_t>(p.planar(k) - p.planar(k - 1));
+    const auto above = count - static_cast<std::int32_t>(p.ended(k));
     return {cost(position, below + planar, above), cost(position, below, above + planar)};
   }
 
@@ -472,29 +530,28 @@ private:
   // triangles lying in it on whichever side costs less, worked out for all
   // in one loop that the compiler turns into SIMD; then the cheapest, the
   // first of equals, replaces best if cheaper.
-  void sweep(std::size_t positions, const Bounds3& box, int axis, std::size_t count, Split& best) {
+  void sweep(const PositionCounts& p, const Bounds3& box, int axis, std::size_t count, Split& best) {
     const SplitCost cost(options_, box, axis, count);
-    const Position* p = positions_[axis].data();
     const std::uint32_t lo = Event::keyOf(box.lo[axis]), hi = Event::keyOf(box.hi[axis]);
-    std::size_t first = 0, end = positions;
-    while (first < end && !(lo < p[first + 1].key)) ++first;
-    while (end > first && !(p[end].key < hi)) --end;
-    if (costs_.size() < positions) costs_.resize(positions);
+    std::ptrdiff_t first = 0, end = static_cast<std::ptrdiff_t>(p.size());
+    while (first < end && !(lo < p.key(first))) ++first;
+    while (end > first && !(p.key(end - 1) < hi)) --end;
+    if (costs_.size() < p.size()) costs_.resize(p.size());
     float* costs = costs_.data();
     const auto n = static_cast<std::int32_t>(count);
-    for (std::size_t k = first; k < end; ++k) {
+    for (std::ptrdiff_t k = first; k < end; ++k) {
       const PlaneCosts c = planeCosts(cost, p, k, n);
       costs[k] = std::min(c.planar_below, c.planar_above);
     }
     const float cheapest_cost = cheapestOf(costs + first, costs + end, best.cost);
     if (!(cheapest_cost < best.cost)) return;
-    std::size_t cheapest = first;
+    std::ptrdiff_t cheapest = first;
     while (costs[cheapest] != cheapest_cost) ++cheapest;  // the first of equals
     const PlaneCosts c = planeCosts(cost, p, cheapest, n);
-    const std::size_t below = p[cheapest].started, planar = p[cheapest + 1].planar - p[cheapest].planar,
-                      above = count - p[cheapest + 1].ended;
+    const std::size_t below = p.started(cheapest - 1), planar = p.planar(cheapest) - p.planar(cheapest - 1),
+                      above = count - p.ended(cheapest);
     const bool below_side = c.planar_below <= c.planar_above;
-    best = {axis, Event::positionOf(p[cheapest + 1].key), below_side, cheapest_cost,
+    best = {axis, Event::positionOf(p.key(cheapest)), below_side, cheapest_cost,
             below + (below_side ? planar : 0), above + (below_side ? 0 : planar)};
   }
 
@@ -521,16 +578,13 @@ private:
   // it: below, the triangles starting before the middle or lying in it;
   // above, those ending or lying beyond it.
   MiddleCounts middleCounts(int axis, std::uint32_t middle, std::size_t count) const {
-    const std::size_t positions = position_counts_[axis];
-    const Position* first = positions_[axis].data() + 1;
-    const Position* after = std::upper_bound(first, first + positions, middle,
-                                             [](std::uint32_t key, const Position& p) { return key < p.key; });
-    if (after == first) return {0, count};
-    const Position& last = after[-1];
-    if (last.key != middle) return {last.started, count - last.ended};
+    const PositionCounts& p = positions_[axis];
+    const auto after = static_cast<std::ptrdiff_t>(p.upperBound(middle));
+    if (after == 0) return {0, count};
+    const std::ptrdiff_t last = after - 1;
+    if (p.key(last) != middle) return {p.started(last), count - p.ended(last)};
     // Those starting at the middle are not below it; those lying in it are.
-    const Position& before = after[-2];  // positions_[axis][0] before the first
-    return {before.started + (last.planar - before.planar), count - last.ended};
+    return {p.started(last - 1) + (p.planar(last) - p.planar(last - 1)), count - p.ended(last)};
   }
 
   // Event planes lie where the triangles' (clipped) boxes begin and end. In
@@ -698,108 +752,65 @@ private:
     return events;
   }
 
-  // The binned SAH: each reference's box counted where it begins and where
-  // it ends among bins per axis over the node's box, and the cost of a
-  // split at each boundary between bins, with the triangles beginning in
-  // the bins before it below and those ending in the bins after it above.
-  // A triangle ending exactly at a boundary counts on both sides, which
-  // errs towards the cost of the split, never below it. A node has a bin
-  // for every two references, at most kMaxBins: costing the boundaries
-  // should not take longer than counting the references.
-  Split bestBinnedSplit(const std::vector<KdReference>& references, const Bounds3& box, std::size_t count) {
-    Split best;
-    if (!(box.surfaceArea() > 0)) return best;
-    const std::size_t bins = std::min(kMaxBins, std::max<std::size_t>(count / 2, 2));
-    Vec3 scale;
-    for (int axis = 0; axis < 3; ++axis) {
-      const float extent = box.hi[axis] - box.lo[axis];
-      scale[axis] = extent > 0 ? static_cast<float>(bins) / extent : 0;
-    }
-    // One pass over the references for all three axes, counted alternately
-    // in two copies: neighbouring triangles mostly fall into the same bins,
-    // and one copy would make each count wait for the one before.
-    bins_.assign(12 * bins, 0);
-    // Each reference's six bins at once, in two SSE registers: its lower
-    // corner (x, y, z, and the upper x, unused) and its upper corner (the
-    // lower z, unused, and x, y, z), each loaded from within its box. The
-    // bin is the scalar formula's lane by lane: the offset over the bin
-    // width, clamped so that rounding, and NaN from an extent beyond the
-    // float range, stay in the bins (max gives its second operand, 0, for
-    // NaN), truncated. Ends count 3 * bins after the starts.
-    static_assert(sizeof(Vec3) == 3 * sizeof(float) && offsetof(Bounds3, hi) == sizeof(Vec3),
-                  "a box's six bounds lie in a row");
-    const __m128 low_origin = _mm_setr_ps(box.lo.x, box.lo.y, box.lo.z, 0);
-    const __m128 high_origin = _mm_setr_ps(0, box.lo.x, box.lo.y, box.lo.z);
-    const __m128 low_scale = _mm_setr_ps(scale.x, scale.y, scale.z, 0);
-    const __m128 high_scale = _mm_setr_ps(0, scale.x, scale.y, scale.z);
-    const __m128 last_bin = _mm_set1_ps(static_cast<float>(bins - 1));
-    const auto b32 = static_cast<std::int32_t>(bins);
-    const __m128i low_offset = _mm_setr_epi32(0, b32, 2 * b32, 0);
-    const __m128i high_offset = _mm_setr_epi32(0, 3 * b32, 4 * b32, 5 * b32);
-    const auto binsOf = [&](const float* corner, __m128 origin, __m128 scale_lanes, __m128i offset) {
-      const __m128 t = _mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(corner), origin), scale_lanes);
-      return _mm_add_epi32(_mm_cvttps_epi32(_mm_min_ps(_mm_max_ps(t, _mm_setzero_ps()), last_bin)), offset);
-    };
-    for (std::size_t i = 0; i < references.size(); ++i) {
-      std::uint32_t* counts = bins_.data() + (i & 1) * 6 * bins;
-      const Bounds3& b = references[i].bounds;
-      alignas(16) std::uint32_t low[4], high[4];
-      _mm_store_si128(reinterpret_cast<__m128i*>(low), binsOf(&b.lo.x, low_origin, low_scale, low_offset));
-      _mm_store_si128(reinterpret_cast<__m128i*>(high), binsOf(&b.lo.z, high_origin, high_scale, high_offset));
-      ++counts[low[0]], ++counts[low[1]], ++counts[low[2]];
-      ++counts[high[1]], ++counts[high[2]], ++counts[high[3]];
-    }
-    for (std::size_t k = 0; k < 6 * bins; ++k) bins_[k] += bins_[6 * bins + k];
-    const std::uint32_t* begins = bins_.data();
-    const std::uint32_t* ends = bins_.data() + 3 * bins;
-    for (int axis = 0; axis < 3; ++axis) {
-      if (!(scale[axis] > 0)) continue;
-      const float lo = box.lo[axis], extent = box.hi[axis] - box.lo[axis];
-      const float n = static_cast<float>(bins);
-      // Boundary k lies k bins of the extent in: extent * k / n, unless the
-      // box is so wide (beyond about 1e35) that extent * n overflows; then
-      // the bins' fraction is taken first.
-      const bool vast = !std::isfinite(extent * n);
-      const SplitCost cost(options_, box, axis, count);
-      std::size_t below = 0, above = count;
-      for (std::size_t k = 1; k < bins; ++k) {
-        below += begins[axis * bins + k - 1];
-        above -= ends[axis * bins + k - 1];
-        const float f = static_cast<float>(k);
-        const float position = vast ? lo + extent * (f / n) : lo + extent * f / n;
-        if (!(lo < position && position < box.hi[axis])) continue;
-        const float c = cost(position, below, above);
-        if (c < best.cost) best = {axis, position, true, c, below, above};
-      }
-    }
-    return best;
+  // The binned SAH's split from a node's references counted into bins
+  // (BinCounts), counted here unless counted already (the node's
+  // references were binned as its parent partitioned them, in bins over
+  // this box and as many as this node has).
+  Split bestBinnedSplit(const std::vector<KdReference>& references, const Bounds3& box, std::size_t count,
+                        BinCounts& counted) {
+    if (!(box.surfaceArea() > 0)) return Split();
+    if (counted.bins() == BinCounts::binsFor(count)) return counted.bestSplit(options_, box, count);
+    bins_.reset(box, count);
+    for (const KdReference& r : references) bins_.add(r.bounds);
+    return bins_.bestSplit(options_, box, count);
   }
 
   // Sorts the references between the children by their bounds, as
   // classify() does their events (a triangle lying in the plane goes
   // below); straddlers stay here (straddle=node) or go to both children
   // with their parts in each cell. Each child's references keep their
-  // order.
-  void partition(const std::vector<KdReference>& references, const Split& split,
+  // order. A child that will be binned over its cell (child_depth its
+  // depth) has its references counted into its bins on the way, the
+  // split's counts taken for its number of references: where the count
+  // comes out otherwise, the bins are not used (bestBinnedSplit).
+  void partition(const std::vector<KdReference>& references, const Split& split, unsigned child_depth,
                  Children<std::vector<KdReference>>& c, std::vector<KdReference>& here) const {
     const int axis = split.axis;
     c.below.reserve(split.below);  // the bins' counts: about as many as will come
     c.above.reserve(split.above);
+    BinCounts* below_bins = countsFor(c.below_cell, split.below, child_depth, c.below_bins);
+    BinCounts* above_bins = countsFor(c.above_cell, split.above, child_depth, c.above_bins);
+    const auto add = [](std::vector<KdReference>& side, BinCounts* bins, const KdReference& r) {
+      side.push_back(r);
+      if (bins != nullptr) bins->add(r.bounds);
+    };
     for (const KdReference& r : references) {
       if (r.bounds.hi[axis] <= split.position) {
-        c.below.push_back(r);
+        add(c.below, below_bins, r);
       } else if (r.bounds.lo[axis] >= split.position) {
-        c.above.push_back(r);
+        add(c.above, above_bins, r);
       } else if (options_.straddle == StraddlePolicy::node) {
         here.push_back(r);
       } else {
         const PartBounds parts = boundsInChildren(soup_, r.triangle, r.bounds, axis, split.position, options_.straddle);
-        if (!parts.below.isEmpty()) c.below.push_back({r.triangle, parts.below});
-        if (!parts.above.isEmpty()) c.above.push_back({r.triangle, parts.above});
+        if (!parts.below.isEmpty()) add(c.below, below_bins, {r.triangle, parts.below});
+        if (!parts.above.isEmpty()) add(c.above, above_bins, {r.triangle, parts.above});
       }
     }
     c.below_count = c.below.size();
     c.above_count = c.above.size();
+  }
+
+  // The bins to count a child's references into as they are partitioned,
+  // laid over its cell for about count references, if the child will be
+  // binned over that cell (as a binned node that may be split, not shrunk
+  // to tight bounds); else none.
+  BinCounts* countsFor(const Bounds3& cell, std::size_t count, unsigned depth, BinCounts& bins) const {
+    const bool binned = options_.binned_above > 0 && count >= options_.binned_above &&
+                        count >= options_.leaf_size && depth < depth_limit_ && options_.bounds == ChildBounds::cell;
+    if (!binned) return nullptr;
+    bins.reset(cell, count);
+    return &bins;
   }
 
   // Sorts the fresh events and merges them into the sorted list in place,
@@ -824,11 +835,10 @@ private:
   std::vector<Fate> fate_;  // per triangle, valid for the node being split
   // Per triangle: its box in the node being built (event nodes).
   std::unique_ptr<Bounds3[]> node_boxes_;
-  std::vector<std::uint32_t> bins_;  // the binned SAH's counts, reused node after node
-  // The sweep's positions on each axis, from [1] ([0] holds zero counts),
-  // and how many: the last node's, until another node's are tallied.
-  std::array<std::vector<Position>, 3> positions_;
-  std::array<std::size_t, 3> position_counts_{};
+  BinCounts bins_;  // the binned SAH's counts, reused node after node
+  // The sweep's positions on each axis: the last node's, until another
+  // node's are tallied.
+  std::array<PositionCounts, 3> positions_;
   std::vector<float> costs_;         // and the cost of a split at each
   EventLists fresh_below_, fresh_above_;  // the straddlers' new events, reused node after node
 };
