@@ -129,6 +129,30 @@ private:
   float across_, around_, inverse_area_;
 };
 
+// The first of the costs [begin, end) cheaper than bound, the first of
+// equals (end - begin if none). The least is found by SSE minima over
+// eight lanes (four at a time in two registers, as one would make each
+// wait for the one before), where a comparison per cost made the search a
+// quarter of the sweep; then its first place by a scan. min(cost, least)
+// keeps least where cost is NaN, as a comparison does.
+std::size_t firstCheapest(const float* begin, const float* end, float bound) {
+  __m128 least0 = _mm_set1_ps(bound), least1 = least0;
+  const float* c = begin;
+  for (; c + 8 <= end; c += 8) {
+    least0 = _mm_min_ps(_mm_loadu_ps(c), least0);
+    least1 = _mm_min_ps(_mm_loadu_ps(c + 4), least1);
+  }
+  alignas(16) float lanes[4];
+  _mm_store_ps(lanes, _mm_min_ps(least0, least1));
+  float least = std::min({lanes[0], lanes[1], lanes[2], lanes[3]});
+  for (; c < end; ++c) least = *c < least ? *c : least;
+  const auto count = static_cast<std::size_t>(end - begin);
+  if (!(least < bound)) return count;
+  std::size_t first = 0;
+  while (begin[first] != least) ++first;
+  return first;
+}
+
 // The binned SAH: each reference's box counted where it begins and where
 // it ends among bins per axis over the node's box, and the cost of a split
 // at each boundary between bins, with the triangles beginning in the bins
@@ -185,36 +209,63 @@ public:
     ++counts[high[1]], ++counts[high[2]], ++counts[high[3]];
   }
 
-  // The cheapest split at a boundary, of count references counted over box.
+  // The cheapest split at a boundary, of count references counted over
+  // box: the counts on either side of each boundary summed first, then all
+  // boundaries costed in one loop that the compiler turns into SIMD, as
+  // the sweep does, the first of equals taken.
   Split bestSplit(const KdTreeOptions& options, const Bounds3& box, std::size_t count) {
     for (std::size_t k = 0; k < 6 * bins_; ++k) counts_[k] += counts_[6 * bins_ + k];
-    const std::uint32_t* begins = counts_.data();
-    const std::uint32_t* ends = counts_.data() + 3 * bins_;
+    below_.resize(bins_);
+    above_.resize(bins_);
+    positions_.resize(bins_);
+    costs_.resize(bins_);
     Split best;
     for (int axis = 0; axis < 3; ++axis) {
       if (!(scale_[axis] > 0)) continue;
-      const float lo = box.lo[axis], extent = box.hi[axis] - box.lo[axis];
+      sumSides(axis, count);
+      const float lo = box.lo[axis], hi = box.hi[axis], extent = hi - lo;
       const float n = static_cast<float>(bins_);
       // Boundary k lies k bins of the extent in: extent * k / n, unless the
       // box is so wide (beyond about 1e35) that extent * n overflows; then
       // the bins' fraction is taken first.
-      const bool vast = !std::isfinite(extent * n);
-      const SplitCost cost(options, box, axis, count);
-      std::size_t below = 0, above = count;
-      for (std::size_t k = 1; k < bins_; ++k) {
-        below += begins[axis * bins_ + k - 1];
-        above -= ends[axis * bins_ + k - 1];
-        const float f = static_cast<float>(k);
-        const float position = vast ? lo + extent * (f / n) : lo + extent * f / n;
-        if (!(lo < position && position < box.hi[axis])) continue;
-        const float c = cost(position, below, above);
-        if (c < best.cost) best = {axis, position, true, c, below, above};
+      float* positions = positions_.data();
+      if (std::isfinite(extent * n)) {
+        for (std::size_t k = 1; k < bins_; ++k) positions[k] = lo + extent * static_cast<float>(k) / n;
+      } else {
+        for (std::size_t k = 1; k < bins_; ++k) positions[k] = lo + extent * (static_cast<float>(k) / n);
       }
+      // The boundaries inside the box, a run of them (the positions are in
+      // order: each step of the formula rounds monotonically).
+      std::size_t first = 1, end = bins_;
+      while (first < end && !(lo < positions[first])) ++first;
+      while (end > first && !(positions[end - 1] < hi)) --end;
+      const SplitCost cost(options, box, axis, count);
+      const std::int32_t* below = below_.data();
+      const std::int32_t* above = above_.data();
+      float* costs = costs_.data();
+      for (std::size_t k = first; k < end; ++k) costs[k] = cost(positions[k], below[k], above[k]);
+      const std::size_t k = first + firstCheapest(costs + first, costs + end, best.cost);
+      if (k < end)
+        best = {axis, positions[k], true, costs[k], static_cast<std::size_t>(below[k]), static_cast<std::size_t>(above[k])};
     }
     return best;
   }
 
 private:
+  // The triangles below and above each boundary of an axis: those
+  // beginning in the bins before it, and all but those ending there.
+  void sumSides(int axis, std::size_t count) {
+    const std::uint32_t* begins = counts_.data() + axis * bins_;
+    const std::uint32_t* ends = counts_.data() + (3 + axis) * bins_;
+    std::int32_t below = 0, above = static_cast<std::int32_t>(count);
+    for (std::size_t k = 1; k < bins_; ++k) {
+      below += static_cast<std::int32_t>(begins[k - 1]);
+      above -= static_cast<std::int32_t>(ends[k - 1]);
+      below_[k] = below;
+      above_[k] = above;
+    }
+  }
+
   __m128i binsOf(const float* corner, __m128 origin, __m128 scale, __m128i offset) const {
     const __m128 t = _mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(corner), origin), scale);
     return _mm_add_epi32(_mm_cvttps_epi32(_mm_min_ps(_mm_max_ps(t, _mm_setzero_ps()), last_bin_)), offset);
@@ -227,6 +278,10 @@ private:
   __m128i low_offset_, high_offset_;
   // Per copy, the begins of each axis, then the ends.
   std::vector<std::uint32_t> counts_;
+  // Per boundary k of an axis, the triangles below and above it, its
+  // position and the cost of a split there.
+  std::vector<std::int32_t> below_, above_;
+  std::vector<float> positions_, costs_;
 };
 
 // What becomes of a triangle's events in a node when it is split: a bit
@@ -543,35 +598,15 @@ private:
       const PlaneCosts c = planeCosts(cost, p, k, n);
       costs[k] = std::min(c.planar_below, c.planar_above);
     }
-    const float cheapest_cost = cheapestOf(costs + first, costs + end, best.cost);
-    if (!(cheapest_cost < best.cost)) return;
-    std::ptrdiff_t cheapest = first;
-    while (costs[cheapest] != cheapest_cost) ++cheapest;  // the first of equals
+    const std::ptrdiff_t cheapest = first + static_cast<std::ptrdiff_t>(firstCheapest(costs + first, costs + end, best.cost));
+    if (cheapest == end) return;
+    const float cheapest_cost = costs[cheapest];
     const PlaneCosts c = planeCosts(cost, p, cheapest, n);
     const std::size_t below = p.started(cheapest - 1), planar = p.planar(cheapest) - p.planar(cheapest - 1),
                       above = count - p.ended(cheapest);
     const bool below_side = c.planar_below <= c.planar_above;
     best = {axis, Event::positionOf(p.key(cheapest)), below_side, cheapest_cost,
             below + (below_side ? planar : 0), above + (below_side ? 0 : planar)};
-  }
-
-  // The least of the costs and bound: by SSE minima over eight lanes (four
-  // at a time in two registers, as one would make each wait for the one
-  // before), where a comparison per cost made the search for the least a
-  // quarter of the sweep. min(cost, least) keeps least where cost is NaN,
-  // as a comparison does.
-  static float cheapestOf(const float* begin, const float* end, float bound) {
-    __m128 least0 = _mm_set1_ps(bound), least1 = least0;
-    const float* c = begin;
-    for (; c + 8 <= end; c += 8) {
-      least0 = _mm_min_ps(_mm_loadu_ps(c), least0);
-      least1 = _mm_min_ps(_mm_loadu_ps(c + 4), least1);
-    }
-    alignas(16) float lanes[4];
-    _mm_store_ps(lanes, _mm_min_ps(least0, least1));
-    float least = std::min({lanes[0], lanes[1], lanes[2], lanes[3]});
-    for (; c < end; ++c) least = *c < least ? *c : least;
-    return least;
   }
 
   // The counts of a split at the middle key, from the last position up to
