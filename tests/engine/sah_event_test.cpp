@@ -87,5 +87,29 @@ TEST(SahEvent, RadixSortWithOneTopDigit) {
   for (std::size_t i = 0; i < expected.size(); ++i) ASSERT_EQ(list[i].key(), expected[i].key());
 }
 
+// The sort keys only the bits that differ between the events: events in a
+// narrow range (a node's box), of one type or all three, or all at one
+// position, need one or two digits, or none, and must come out sorted.
+TEST(SahEvent, RadixSortOfNarrowRanges) {
+  std::mt19937 random(17);
+  std::uniform_int_distribution<int> type(0, 2);
+  for (float width : {0.0f, 1e-6f, 1e-4f, 1e-2f, 1.0f}) {
+    for (bool one_type : {true, false}) {
+      std::uniform_real_distribution<float> near(1.0f, 1.0f + width);
+      EventList list(3000);
+      std::vector<Event> expected;
+      for (std::uint32_t t = 0; t < 3000; ++t) {
+        const Event e(near(random), t, one_type ? kStart : static_cast<EventType>(type(random)));
+        list.push_back(e);
+        expected.push_back(e);
+      }
+      list.sortFromTriangleOrder();
+      std::sort(expected.begin(), expected.end());
+      for (std::size_t i = 0; i < expected.size(); ++i)
+        ASSERT_EQ(list[i].key(), expected[i].key()) << "width " << width << " at " << i;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace kdtrace::testing

@@ -19,12 +19,14 @@ class Event {
 public:
   // Triangle indices below this fit beside the type.
   static constexpr std::uint32_t kTriangleLimit = 1u << 30;
+  // Where the type lies in the key: above the triangle, below the position.
+  static constexpr int kTypeShift = 30;
 
   // Uninitialized, so that a buffer of events is not cleared before it is
   // filled (see EventList).
   Event() = default;
   Event(float position, std::uint32_t triangle, EventType type)
-      : key_(std::uint64_t(monotonic(position)) << 32 | std::uint64_t(type) << 30 | triangle) {}
+      : key_(std::uint64_t(monotonic(position)) << 32 | std::uint64_t(type) << kTypeShift | triangle) {}
 
   float position() const { return positionOf(positionKey()); }
   // Ordered as the positions are, equal for equal ones (-0 is stored as
@@ -40,7 +42,7 @@ public:
     std::memcpy(&x, &bits, sizeof x);
     return x;
   }
-  EventType type() const { return static_cast<EventType>((key_ >> 30) & 3u); }
+  EventType type() const { return static_cast<EventType>((key_ >> kTypeShift) & 3u); }
   std::uint32_t triangle() const { return static_cast<std::uint32_t>(key_) & (kTriangleLimit - 1); }
 
   bool operator<(const Event& o) const { return key_ < o.key_; }
@@ -94,8 +96,9 @@ public:
   // Sorts events that were appended in the order of their triangles (as
   // the first events of a build are), as std::sort would: a stable radix
   // sort over the position and type bits alone, since the triangle bits
-  // are in order already. Three passes over millions of events take a
-  // fraction of the time of comparison sorting them.
+  // are in order already, and over those of them that differ between the
+  // events. At most three passes over millions of events take a fraction
+  // of the time of comparison sorting them.
   void sortFromTriangleOrder();
 
 private:
@@ -104,27 +107,34 @@ private:
 };
 
 inline void EventList::sortFromTriangleOrder() {
-  // No counts to clear for a list in order already (the empty space a
-  // binned split cuts off has no events).
   if (size_ < 2) return;
-  // Digits of 11, 11 and 12 bits above the triangle's 30, each with its
-  // own counts (the prefix sums run over a digit's buckets only).
-  constexpr int kShifts[3] = {30, 41, 52};
-  constexpr std::size_t kBuckets[3] = {1 << 11, 1 << 11, 1 << 12};
-  constexpr std::size_t kFirstBucket[3] = {0, kBuckets[0], kBuckets[0] + kBuckets[1]};
-  std::unique_ptr<std::size_t[]> counts(new std::size_t[kFirstBucket[2] + kBuckets[2]]());
+  // Only the bits that differ between the events need sorting: those from
+  // the type's (30) up to the highest that differs, which for a node's
+  // events, lying within its box, leave out the positions' common sign,
+  // exponent and leading mantissa. They are sorted in as few digits of at
+  // most 12 bits as will do, the digits as wide as each other.
+  std::uint64_t differing = 0;
+  for (std::size_t i = 1; i < size_; ++i) differing |= events_[i].key() ^ events_[0].key();
+  differing >>= Event::kTypeShift;
+  if (differing == 0) return;  // the triangles' order is the order
+  const int bits = 64 - __builtin_clzll(differing);
+  constexpr int kMaxDigitBits = 12;
+  const int passes = (bits + kMaxDigitBits - 1) / kMaxDigitBits;
+  const int digit_bits = (bits + passes - 1) / passes;
+  const std::size_t buckets = std::size_t(1) << digit_bits;
+  std::unique_ptr<std::uint32_t[]> counts(new std::uint32_t[passes * buckets]());
   const auto digit = [&](const Event& e, int pass) {
-    return static_cast<std::size_t>(e.key() >> kShifts[pass]) & (kBuckets[pass] - 1);
+    return static_cast<std::size_t>(e.key() >> (Event::kTypeShift + pass * digit_bits)) & (buckets - 1);
   };
   for (std::size_t i = 0; i < size_; ++i)
-    for (int pass = 0; pass < 3; ++pass) ++counts[kFirstBucket[pass] + digit(events_[i], pass)];
+    for (int pass = 0; pass < passes; ++pass) ++counts[pass * buckets + digit(events_[i], pass)];
   std::unique_ptr<Event[]> sorted(new Event[capacity_ + 1]);
-  for (int pass = 0; pass < 3; ++pass) {
-    std::size_t* bucket = &counts[kFirstBucket[pass]];
+  for (int pass = 0; pass < passes; ++pass) {
+    std::uint32_t* bucket = &counts[pass * buckets];
     if (bucket[digit(events_[0], pass)] == size_) continue;  // one digit for all: in order
-    std::size_t start = 0;
-    for (std::size_t b = 0; b < kBuckets[pass]; ++b) {
-      const std::size_t n = bucket[b];
+    std::uint32_t start = 0;
+    for (std::size_t b = 0; b < buckets; ++b) {
+      const std::uint32_t n = bucket[b];
       bucket[b] = start;
       start += n;
     }
