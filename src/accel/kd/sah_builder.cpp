@@ -290,7 +290,7 @@ private:
 // all its events below, one above all above; a straddler (kBoth) keeps
 // those its parts share with its box in the node (partStraddlers), none
 // where it stays in the node (straddle=node).
-using Fate = std::uint16_t;
+using Fate = std::uint32_t;
 constexpr Fate kBelow = 0x555, kAbove = 0xAAA, kBoth = 0;
 
 // The bit of a Fate that keeps a node's event for a child (0 below, 1
@@ -417,12 +417,12 @@ private:
   void partEvents(EventLists& events, const Bounds3& box, const Split& split, std::size_t count, std::uint32_t node,
                   Children<EventLists>& c) {
     const OneSided one_sided = classify(events[split.axis], split);
-    const std::vector<KdReference> here = straddlers(events[0], count - one_sided.below - one_sided.above);
+    const std::vector<std::uint32_t> here = straddlers(events[0], count - one_sided.below - one_sided.above);
     c.below_count = one_sided.below;
     c.above_count = one_sided.above;
     if (options_.straddle == StraddlePolicy::node) {
       distribute(events, one_sided, here.size(), c.below, c.above);
-      writer_.setInnerTriangles(node, here);
+      writer_.setInnerTriangles(node, referencesTo(here));
     } else {
       partStraddlers(here, box, split, c);
       distribute(events, one_sided, here.size(), c.below, c.above);
@@ -646,10 +646,46 @@ private:
   OneSided classify(const EventList& list, const Split& split) {
     const std::uint32_t plane = Event::keyOf(split.position);
     OneSided one_sided;
-    for (const Event& e : list) {
-      const std::uint32_t p = e.positionKey();
-      const EventType type = e.type();
-      const std::uint32_t triangle = e.triangle();
+    const Event* e = list.begin();
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+    {
+      const auto* raw = reinterpret_cast<const long long*>(e);
+      const std::size_t n = list.size();
+      const __m256i plane_key = _mm256_set1_epi32(static_cast<int>(plane));
+      const __m256i triangle_mask = _mm256_set1_epi32(Event::kTriangleLimit - 1);
+      const __m256i below_fate = _mm256_set1_epi32(kBelow), above_fate = _mm256_set1_epi32(kAbove);
+      const __m256i both_fate = _mm256_set1_epi32(kBoth);
+      const __mmask8 in_plane_below = split.planar_below ? 0xff : 0;
+      std::size_t i = 0;
+      for (; i + 8 <= n; i += 8) {
+        const __m512i block = _mm512_loadu_si512(raw + i);
+        const __m256i low = _mm512_maskz_cvtepi64_epi32(0xff, block);
+        const __m256i key = _mm512_maskz_cvtepi64_epi32(0xff, _mm512_maskz_srli_epi64(0xff, block, 32));
+        const __m256i type = _mm256_srli_epi32(low, Event::kTypeShift);
+        const __m256i triangle = _mm256_and_si256(low, triangle_mask);
+        const __mmask8 before = _mm256_cmplt_epu32_mask(key, plane_key);
+        const __mmask8 at = _mm256_cmpeq_epi32_mask(key, plane_key);
+        const __mmask8 lying = _mm256_cmpeq_epi32_mask(type, _mm256_set1_epi32(kPlanar));
+        const __mmask8 is_end = _mm256_cmpeq_epi32_mask(type, _mm256_set1_epi32(kEnd));
+        const __mmask8 is_start = _mm256_cmpeq_epi32_mask(type, _mm256_set1_epi32(kStart));
+        const __mmask8 planar_below = before | (at & in_plane_below);
+        const __mmask8 below = (lying & planar_below) | (is_end & (before | at));
+        const __mmask8 above = (lying & ~planar_below) | (is_start & ~before);
+        // A start marks its triangle above or on both sides, and the end
+        // that follows it may mark it below: where both are in one vector,
+        // the scatter writes the higher lane, the end, last.
+        const __m256i fate = _mm256_mask_blend_epi32(below, _mm256_mask_blend_epi32(above, both_fate, above_fate), below_fate);
+        _mm256_mask_i32scatter_epi32(fate_.data(), static_cast<__mmask8>(below | above | is_start), triangle, fate, 4);
+        one_sided.below += static_cast<std::size_t>(__builtin_popcount(below));
+        one_sided.above += static_cast<std::size_t>(__builtin_popcount(above));
+      }
+      e += i;
+    }
+#endif
+    for (; e != list.end(); ++e) {
+      const std::uint32_t p = e->positionKey();
+      const EventType type = e->type();
+      const std::uint32_t triangle = e->triangle();
       const bool planar_below = (p < plane) | ((p == plane) & split.planar_below);
       const bool lying = type == kPlanar;
       const bool below = (lying & planar_below) | ((type == kEnd) & (p <= plane));
@@ -663,15 +699,47 @@ private:
   }
 
   // The triangles marked on both sides, in the order of one axis's events.
-  std::vector<KdReference> straddlers(const EventList& list, std::size_t count) const {
-    std::vector<KdReference> here(count + 1);
+  // (With AVX-512 eight events at a time: their triangles' fates gathered,
+  // the straddlers' packed together and stored whole, into the room left
+  // beyond the count.)
+  std::vector<std::uint32_t> straddlers(const EventList& list, std::size_t count) const {
+    std::vector<std::uint32_t> here(count + 8);
     std::size_t k = 0;
-    for (const Event& e : list) {
-      here[k].triangle = e.triangle();
-      k += (e.type() != kEnd) & (fate_[e.triangle()] == kBoth);
+    const Event* e = list.begin();
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+    {
+      const auto* raw = reinterpret_cast<const long long*>(e);
+      const std::size_t n = list.size();
+      const __m256i triangle_mask = _mm256_set1_epi32(Event::kTriangleLimit - 1);
+      std::size_t i = 0;
+      for (; i + 8 <= n; i += 8) {
+        const __m256i low = _mm512_maskz_cvtepi64_epi32(0xff, _mm512_loadu_si512(raw + i));
+        const __m256i triangle = _mm256_and_si256(low, triangle_mask);
+        const __mmask8 first = _mm256_cmpneq_epi32_mask(_mm256_srli_epi32(low, Event::kTypeShift),
+                                                        _mm256_set1_epi32(kEnd));
+        const __m256i fate = _mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), first, triangle,
+                                                          reinterpret_cast<const int*>(fate_.data()), 4);
+        const __mmask8 both = first & _mm256_cmpeq_epi32_mask(fate, _mm256_set1_epi32(kBoth));
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(here.data() + k), _mm256_maskz_compress_epi32(both, triangle));
+        k += static_cast<std::size_t>(__builtin_popcount(both));
+      }
+      e += i;
+    }
+#endif
+    for (; e != list.end(); ++e) {
+      here[k] = e->triangle();
+      k += (e->type() != kEnd) & (fate_[e->triangle()] == kBoth);
     }
     here.resize(count);
     return here;
+  }
+
+  // Triangles as references (their boxes unset), as the writer takes them.
+  static std::vector<KdReference> referencesTo(const std::vector<std::uint32_t>& triangles) {
+    std::vector<KdReference> references;
+    references.reserve(triangles.size());
+    for (std::uint32_t t : triangles) references.push_back({t, Bounds3()});
+    return references;
   }
 
   // Splits the node's sorted events between the children, keeping their
@@ -687,10 +755,40 @@ private:
       above[axis] = EventList(2 * one_sided.above + room);
       Event* b = below[axis].data();
       Event* a = above[axis].data();
-      for (const Event& e : events[axis]) {
-        const unsigned kept = fate_[e.triangle()] >> keptBit(axis, e.type() == kEnd, 0);
-        *b = e;
-        *a = e;
+      const Event* e = events[axis].begin();
+      const Event* const end = events[axis].end();
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+      {
+        const auto* raw = reinterpret_cast<const long long*>(e);
+        const std::size_t n = events[axis].size();
+        const __m256i triangle_mask = _mm256_set1_epi32(Event::kTriangleLimit - 1);
+        const __m256i start_shift = _mm256_set1_epi32(keptBit(axis, false, 0));
+        const __m256i end_shift = _mm256_set1_epi32(keptBit(axis, true, 0));
+        const __m256i one = _mm256_set1_epi32(1), two = _mm256_set1_epi32(2);
+        std::size_t i = 0;
+        for (; i + 8 <= n; i += 8) {
+          const __m512i block = _mm512_loadu_si512(raw + i);
+          const __m256i low = _mm512_maskz_cvtepi64_epi32(0xff, block);
+          const __m256i triangle = _mm256_and_si256(low, triangle_mask);
+          const __mmask8 is_end = _mm256_cmpeq_epi32_mask(_mm256_srli_epi32(low, Event::kTypeShift), _mm256_setzero_si256());
+          const __m256i fate = _mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), 0xff, triangle,
+                                                            reinterpret_cast<const int*>(fate_.data()), 4);
+          const __m256i shift = _mm256_mask_blend_epi32(is_end, start_shift, end_shift);
+          const __m256i kept = _mm256_srlv_epi32(fate, shift);
+          const __mmask8 to_below = _mm256_test_epi32_mask(kept, one);
+          const __mmask8 to_above = _mm256_test_epi32_mask(kept, two);
+          _mm512_storeu_si512(b, _mm512_maskz_compress_epi64(to_below, block));
+          _mm512_storeu_si512(a, _mm512_maskz_compress_epi64(to_above, block));
+          b += __builtin_popcount(to_below);
+          a += __builtin_popcount(to_above);
+        }
+        e += i;
+      }
+#endif
+      for (; e != end; ++e) {
+        const unsigned kept = fate_[e->triangle()] >> keptBit(axis, e->type() == kEnd, 0);
+        *b = *e;
+        *a = *e;
         b += kept & 1;
         a += (kept >> 1) & 1;
       }
@@ -705,29 +803,30 @@ private:
   // changes a box on some axes only: most are); the others' replacements
   // become new events (fresh_below_, fresh_above_) to be merged in. Counts
   // the straddlers that reach each cell.
-  void partStraddlers(const std::vector<KdReference>& here, const Bounds3& box, const Split& split,
+  void partStraddlers(const std::vector<std::uint32_t>& here, const Bounds3& box, const Split& split,
                       Children<EventLists>& c) {
     for (int axis = 0; axis < 3; ++axis) {
       fresh_below_[axis].clear(2 * here.size());
       fresh_above_[axis].clear(2 * here.size());
     }
     c.straddler_parts.clear();
-    for (const KdReference& r : here) {
-      const Bounds3 in_cell = Bounds3::intersection(soup_.bounds(r.triangle), box);
+    c.straddler_parts.reserve(here.size());
+    for (const std::uint32_t triangle : here) {
+      const Bounds3 in_cell = Bounds3::intersection(soup_.bounds(triangle), box);
       const PartBounds parts =
-          boundsInChildren(soup_, r.triangle, in_cell, split.axis, split.position, options_.straddle);
-      const Bounds3& node_box = node_boxes_[r.triangle];
+          boundsInChildren(soup_, triangle, in_cell, split.axis, split.position, options_.straddle);
+      const Bounds3& node_box = node_boxes_[triangle];
       Fate kept = kBoth;
       if (!parts.below.isEmpty()) {
-        kept |= addPartEvents(r.triangle, parts.below, node_box, fresh_below_, 0);
+        kept |= addPartEvents(triangle, parts.below, node_box, fresh_below_, 0);
         ++c.below_count;
       }
       if (!parts.above.isEmpty()) {
-        kept |= addPartEvents(r.triangle, parts.above, node_box, fresh_above_, 1);
+        kept |= addPartEvents(triangle, parts.above, node_box, fresh_above_, 1);
         ++c.above_count;
       }
-      fate_[r.triangle] = kept;
-      c.straddler_parts.push_back({r.triangle, parts});
+      fate_[triangle] = kept;
+      c.straddler_parts.push_back({triangle, parts});
     }
   }
 

@@ -71,7 +71,7 @@ static_assert(sizeof(Event) == 8, "events are eight bytes");
 class EventList {
 public:
   EventList() = default;
-  explicit EventList(std::size_t capacity) : events_(new Event[capacity + 1]), capacity_(capacity) {}
+  explicit EventList(std::size_t capacity) : events_(new Event[capacity + kSlack]), capacity_(capacity) {}
 
   std::size_t size() const { return size_; }
   bool empty() const { return size_ == 0; }
@@ -102,6 +102,7 @@ public:
   void sortFromTriangleOrder();
 
 private:
+  static constexpr std::size_t kSlack = 8;
   std::unique_ptr<Event[]> events_;
   std::size_t size_ = 0, capacity_ = 0;
 };
@@ -128,7 +129,7 @@ inline void EventList::sortFromTriangleOrder() {
   };
   for (std::size_t i = 0; i < size_; ++i)
     for (int pass = 0; pass < passes; ++pass) ++counts[pass * buckets + digit(events_[i], pass)];
-  std::unique_ptr<Event[]> sorted(new Event[capacity_ + 1]);
+  std::unique_ptr<Event[]> sorted(new Event[capacity_ + kSlack]);
   for (int pass = 0; pass < passes; ++pass) {
     std::uint32_t* bucket = &counts[pass * buckets];
     if (bucket[digit(events_[0], pass)] == size_) continue;  // one digit for all: in order
