@@ -45,11 +45,11 @@ std::uint32_t KdTreeWriter::addNode(const Bounds3& box) {
   return static_cast<std::uint32_t>(tree_.nodes.size() - 1);
 }
 
-TriangleRun KdTreeWriter::appendTriangles(const std::vector<KdReference>& references) {
+TriangleRun KdTreeWriter::appendTriangles(const std::vector<std::uint32_t>& triangles) {
   TriangleRun run{static_cast<std::uint32_t>(tree_.triangle_indices.size()),
-                  static_cast<std::uint32_t>(references.size())};
-  for (const KdReference& r : references) tree_.triangle_indices.push_back(r.triangle);
-  tree_.references += references.size();
+                  static_cast<std::uint32_t>(triangles.size())};
+  tree_.triangle_indices.insert(tree_.triangle_indices.end(), triangles.begin(), triangles.end());
+  tree_.references += triangles.size();
   return run;
 }
 
@@ -60,16 +60,15 @@ void KdTreeWriter::alignToBlock() {
     tree_.triangle_indices.push_back(tree_.triangle_indices.back());
 }
 
-void KdTreeWriter::setInnerTriangles(std::uint32_t node, const std::vector<KdReference>& references) {
-  if (references.empty()) return;
+void KdTreeWriter::setInnerTriangles(std::uint32_t node, const std::vector<std::uint32_t>& triangles) {
+  if (triangles.empty()) return;
   if (tree_.inner_lists.size() <= node) tree_.inner_lists.resize(node + 1);
-  tree_.inner_lists[node] = appendTriangles(references);
+  tree_.inner_lists[node] = appendTriangles(triangles);
 }
 
-void KdTreeWriter::makeLeaf(std::uint32_t node, const std::vector<KdReference>& references,
-                            unsigned depth) {
-  if (!references.empty()) alignToBlock();
-  tree_.nodes[node].makeLeaf(appendTriangles(references));
+void KdTreeWriter::makeLeaf(std::uint32_t node, const std::vector<std::uint32_t>& triangles, unsigned depth) {
+  if (!triangles.empty()) alignToBlock();
+  tree_.nodes[node].makeLeaf(appendTriangles(triangles));
   ++tree_.leaves;
   tree_.max_depth = std::max(tree_.max_depth, depth);
 }
@@ -132,6 +131,13 @@ std::vector<Block> makeLeafBlocks(const KdTree& tree, const TriangleSoup& soup) 
 void addLeafBlocks(KdTree& tree, const TriangleSoup& soup) {
   if (tree.options.leaf_block_width == 4) tree.blocks4 = makeLeafBlocks<TriangleBlock4>(tree, soup);
   if (tree.options.leaf_block_width == 8) tree.blocks8 = makeLeafBlocks<TriangleBlock8>(tree, soup);
+}
+
+std::vector<std::uint32_t> trianglesOf(const std::vector<KdReference>& references) {
+  std::vector<std::uint32_t> triangles;
+  triangles.reserve(references.size());
+  for (const KdReference& r : references) triangles.push_back(r.triangle);
+  return triangles;
 }
 
 Bounds3 tightBox(const std::vector<KdReference>& references, const Bounds3& cell) {

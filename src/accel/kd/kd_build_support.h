@@ -66,8 +66,8 @@ public:
   // Appends a node with its box; its triangles and kind are set later.
   std::uint32_t addNode(const Bounds3& box);
   // Gives an inner node its own list, the straddlers of straddle=node.
-  void setInnerTriangles(std::uint32_t node, const std::vector<KdReference>& references);
-  void makeLeaf(std::uint32_t node, const std::vector<KdReference>& references, unsigned depth);
+  void setInnerTriangles(std::uint32_t node, const std::vector<std::uint32_t>& triangles);
+  void makeLeaf(std::uint32_t node, const std::vector<std::uint32_t>& triangles, unsigned depth);
   void makeInner(std::uint32_t node, int axis, float split, std::uint32_t above_child);
 
   std::uint32_t nodeCount() const { return static_cast<std::uint32_t>(tree_.nodes.size()); }
@@ -83,7 +83,7 @@ public:
   KdTree finish();
 
 private:
-  TriangleRun appendTriangles(const std::vector<KdReference>& references);
+  TriangleRun appendTriangles(const std::vector<std::uint32_t>& triangles);
   // With leaf blocks: pads the references so that the next run begins a
   // block.
   void alignToBlock();
@@ -95,6 +95,9 @@ private:
 // (KdTreeOptions::leaf_block_width, none for 0), block k holding
 // triangle_indices[wk, wk + w) where a run covers them.
 void addLeafBlocks(KdTree& tree, const TriangleSoup& soup);
+
+// The references' triangles, as the writer takes them.
+std::vector<std::uint32_t> trianglesOf(const std::vector<KdReference>& references);
 
 // The box of the references, within the cell.
 Bounds3 tightBox(const std::vector<KdReference>& references, const Bounds3& cell);

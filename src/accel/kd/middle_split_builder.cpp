@@ -33,7 +33,7 @@ private:
     // progress (a box a few floating-point steps wide, or infinite).
     bool halves_shrink = box.lo[axis] < split && split < box.hi[axis];
     if (references.size() < options_.leaf_size || depth >= depth_limit_ || !halves_shrink) {
-      writer_.makeLeaf(node, references, depth);
+      writer_.makeLeaf(node, trianglesOf(references), depth);
       return;
     }
     Bounds3 below_cell = box, above_cell = box;
@@ -43,11 +43,11 @@ private:
     // Copying every triangle into both children is no progress either.
     const std::size_t below = parts.below.size(), above = parts.above.size();
     if ((below == references.size() && above == references.size()) || !share.fits(below + above)) {
-      writer_.makeLeaf(node, references, depth);
+      writer_.makeLeaf(node, trianglesOf(references), depth);
       return;
     }
     std::vector<KdReference>().swap(references);  // the parent's list is no longer needed
-    writer_.setInnerTriangles(node, parts.here);
+    writer_.setInnerTriangles(node, trianglesOf(parts.here));
     bool tight = options_.bounds == ChildBounds::tight;
     buildNode(parts.below, tight ? tightBox(parts.below, below_cell) : below_cell, depth + 1,
               share.part(below, below + above));

@@ -343,14 +343,6 @@ private:
     bool tallied = false;
   };
 
-  // The node's triangles, each once: those with a start or planar event.
-  static std::vector<KdReference> trianglesOf(const EventList& events) {
-    std::vector<KdReference> triangles;
-    for (const Event& e : events)
-      if (e.type() != kEnd) triangles.push_back({e.triangle(), Bounds3()});
-    return triangles;
-  }
-
   // A straddler's parts in the two children.
   struct StraddlerParts {
     std::uint32_t triangle;
@@ -386,7 +378,7 @@ private:
     if (count > 0 && count >= options_.leaf_size && lineage.depth < depth_limit_)
       split = bestSplit(events, box, count, lineage.tallied);
     if (!worthSplitting(split, count, lineage)) {
-      writer_.makeLeaf(node, trianglesOf(events[0]), lineage.depth);
+      writer_.makeLeaf(node, openingTriangles<false>(events[0], count), lineage.depth);
       return;
     }
     Children<EventLists> children(box, split);
@@ -417,12 +409,12 @@ private:
   void partEvents(EventLists& events, const Bounds3& box, const Split& split, std::size_t count, std::uint32_t node,
                   Children<EventLists>& c) {
     const OneSided one_sided = classify(events[split.axis], split);
-    const std::vector<std::uint32_t> here = straddlers(events[0], count - one_sided.below - one_sided.above);
+    const std::vector<std::uint32_t> here = openingTriangles<true>(events[0], count - one_sided.below - one_sided.above);
     c.below_count = one_sided.below;
     c.above_count = one_sided.above;
     if (options_.straddle == StraddlePolicy::node) {
       distribute(events, one_sided, here.size(), c.below, c.above);
-      writer_.setInnerTriangles(node, referencesTo(here));
+      writer_.setInnerTriangles(node, here);
     } else {
       partStraddlers(here, box, split, c);
       distribute(events, one_sided, here.size(), c.below, c.above);
@@ -452,14 +444,14 @@ private:
     Split split;
     if (count >= options_.leaf_size && lineage.depth < depth_limit_) split = bestBinnedSplit(references, box, count, counted);
     if (!worthSplitting(split, count, lineage)) {
-      writer_.makeLeaf(node, references, lineage.depth);
+      writer_.makeLeaf(node, trianglesOf(references), lineage.depth);
       return;
     }
     Children<std::vector<KdReference>> children(box, split);
     std::vector<KdReference> here;
     partition(references, split, lineage.depth + 1, children, here);
     std::vector<KdReference>().swap(references);
-    writer_.setInnerTriangles(node, here);
+    writer_.setInnerTriangles(node, trianglesOf(here));
     buildChildren(node, split, children, lineage, count);
   }
 
@@ -698,12 +690,14 @@ private:
     return one_sided;
   }
 
-  // The triangles marked on both sides, in the order of one axis's events.
-  // (With AVX-512 eight events at a time: their triangles' fates gathered,
-  // the straddlers' packed together and stored whole, into the room left
-  // beyond the count.)
-  std::vector<std::uint32_t> straddlers(const EventList& list, std::size_t count) const {
-    std::vector<std::uint32_t> here(count + 8);
+  // The triangles of the events that open one, a start or planar event
+  // (each triangle once, in the list's order), count of them: all, or
+  // (Straddlers) those marked on both sides of the split. With AVX-512
+  // eight events at a time: the triangles (and their fates gathered)
+  // packed together and stored whole, into the room left beyond the count.
+  template <bool Straddlers>
+  std::vector<std::uint32_t> openingTriangles(const EventList& list, std::size_t count) const {
+    std::vector<std::uint32_t> triangles(count + 8);
     std::size_t k = 0;
     const Event* e = list.begin();
 #if defined(__AVX512F__) && defined(__AVX512VL__)
@@ -715,31 +709,24 @@ private:
       for (; i + 8 <= n; i += 8) {
         const __m256i low = _mm512_maskz_cvtepi64_epi32(0xff, _mm512_loadu_si512(raw + i));
         const __m256i triangle = _mm256_and_si256(low, triangle_mask);
-        const __mmask8 first = _mm256_cmpneq_epi32_mask(_mm256_srli_epi32(low, Event::kTypeShift),
-                                                        _mm256_set1_epi32(kEnd));
-        const __m256i fate = _mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), first, triangle,
-                                                          reinterpret_cast<const int*>(fate_.data()), 4);
-        const __mmask8 both = first & _mm256_cmpeq_epi32_mask(fate, _mm256_set1_epi32(kBoth));
-        _mm256_storeu_si256(reinterpret_cast<__m256i*>(here.data() + k), _mm256_maskz_compress_epi32(both, triangle));
-        k += static_cast<std::size_t>(__builtin_popcount(both));
+        __mmask8 taken = _mm256_cmpneq_epi32_mask(_mm256_srli_epi32(low, Event::kTypeShift), _mm256_set1_epi32(kEnd));
+        if constexpr (Straddlers) {
+          const __m256i fate = _mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), taken, triangle,
+                                                            reinterpret_cast<const int*>(fate_.data()), 4);
+          taken &= _mm256_cmpeq_epi32_mask(fate, _mm256_set1_epi32(kBoth));
+        }
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(triangles.data() + k), _mm256_maskz_compress_epi32(taken, triangle));
+        k += static_cast<std::size_t>(__builtin_popcount(taken));
       }
       e += i;
     }
 #endif
     for (; e != list.end(); ++e) {
-      here[k] = e->triangle();
-      k += (e->type() != kEnd) & (fate_[e->triangle()] == kBoth);
+      triangles[k] = e->triangle();
+      k += (e->type() != kEnd) & (!Straddlers || fate_[e->triangle()] == kBoth);
     }
-    here.resize(count);
-    return here;
-  }
-
-  // Triangles as references (their boxes unset), as the writer takes them.
-  static std::vector<KdReference> referencesTo(const std::vector<std::uint32_t>& triangles) {
-    std::vector<KdReference> references;
-    references.reserve(triangles.size());
-    for (std::uint32_t t : triangles) references.push_back({t, Bounds3()});
-    return references;
+    triangles.resize(count);
+    return triangles;
   }
 
   // Splits the node's sorted events between the children, keeping their
