@@ -586,9 +586,17 @@ private:
     if (costs_.size() < p.size()) costs_.resize(p.size());
     float* costs = costs_.data();
     const auto n = static_cast<std::int32_t>(count);
-    for (std::ptrdiff_t k = first; k < end; ++k) {
-      const PlaneCosts c = planeCosts(cost, p, k, n);
-      costs[k] = std::min(c.planar_below, c.planar_above);
+    // Without planar events (triangles lying flat across the axis) both
+    // sides cost the same: one is costed.
+    if (p.size() > 0 && p.planar(static_cast<std::ptrdiff_t>(p.size()) - 1) == 0) {
+      for (std::ptrdiff_t k = first; k < end; ++k)
+        costs[k] = cost(Event::positionOf(p.key(k)), static_cast<std::int32_t>(p.started(k - 1)),
+                        n - static_cast<std::int32_t>(p.ended(k)));
+    } else {
+      for (std::ptrdiff_t k = first; k < end; ++k) {
+        const PlaneCosts c = planeCosts(cost, p, k, n);
+        costs[k] = std::min(c.planar_below, c.planar_above);
+      }
     }
     const std::ptrdiff_t cheapest = first + static_cast<std::ptrdiff_t>(firstCheapest(costs + first, costs + end, best.cost));
     if (cheapest == end) return;
