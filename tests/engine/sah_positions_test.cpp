@@ -58,11 +58,15 @@ TEST(SahPositions, TallyEqualsCountingOneByOne) {
         ASSERT_EQ(counts.planar(i), expected[k].planar) << "n " << n << " at " << k;
         ASSERT_EQ(counts.ended(i), expected[k].ended) << "n " << n << " at " << k;
       }
-      if (!expected.empty()) {
-        EXPECT_EQ(counts.upperBound(expected.front().key), 1u);
-        EXPECT_EQ(counts.upperBound(expected.back().key), expected.size());
-        EXPECT_EQ(counts.upperBound(0), 0u);
-      }
+      // The search for a key: at every position, just before and after it.
+      std::vector<std::uint32_t> keys;
+      for (const Expected& e : expected) keys.push_back(e.key);
+      for (const std::uint32_t key : keys)
+        for (const std::uint32_t probe : {key - 1, key, key + 1})
+          ASSERT_EQ(counts.upperBound(probe),
+                    static_cast<std::size_t>(std::upper_bound(keys.begin(), keys.end(), probe) - keys.begin()))
+              << "n " << n << " key " << probe;
+      EXPECT_EQ(counts.upperBound(0), 0u);
     }
   }
 }

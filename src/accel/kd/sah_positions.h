@@ -11,7 +11,6 @@
 
 #include "accel/kd/sah_event.h"
 
-#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -172,8 +171,15 @@ inline PositionCounts::Progress PositionCounts::tallyVectors(const EventList& ev
 }
 #endif
 
+// A binary search without branches (each halving a conditional move): the
+// key searched for, a node's middle, falls anywhere among the positions, so
+// std::upper_bound's branches were mispredicted half the time.
 inline std::size_t PositionCounts::upperBound(std::uint32_t key) const {
-  return static_cast<std::size_t>(std::upper_bound(key_ + 1, key_ + 1 + size_, key) - (key_ + 1));
+  if (size_ == 0) return 0;
+  const std::uint32_t* first = key_ + 1;
+  const std::uint32_t* base = first;
+  for (std::size_t n = size_; n > 1; n -= n / 2) base = base[n / 2] <= key ? base + n / 2 : base;
+  return static_cast<std::size_t>(base - first) + (*base <= key);
 }
 
 }  // namespace kdtrace
