@@ -37,11 +37,14 @@ unsigned depthLimit(const KdTreeOptions& options, std::size_t triangles) {
          options.extra_depth;
 }
 
-KdTreeWriter::KdTreeWriter(const KdTreeOptions& options) { tree_.options = options; }
+KdTreeWriter::KdTreeWriter(const KdTreeOptions& options)
+    : keeps_boxes_(options.traversal == Traversal::recursive || options.bounds == ChildBounds::tight) {
+  tree_.options = options;
+}
 
 std::uint32_t KdTreeWriter::addNode(const Bounds3& box) {
+  if (keeps_boxes_ || tree_.nodes.empty()) tree_.boxes.push_back(box);
   tree_.nodes.emplace_back();
-  tree_.boxes.push_back(box);
   return static_cast<std::uint32_t>(tree_.nodes.size() - 1);
 }
 
@@ -92,7 +95,7 @@ std::uint32_t KdTreeWriter::appendSubtree(KdTree&& subtree) {
       tree_.inner_lists.push_back(run);
     }
   }
-  tree_.boxes.insert(tree_.boxes.end(), subtree.boxes.begin(), subtree.boxes.end());
+  if (keeps_boxes_) tree_.boxes.insert(tree_.boxes.end(), subtree.boxes.begin(), subtree.boxes.end());
   tree_.triangle_indices.insert(tree_.triangle_indices.end(), subtree.triangle_indices.begin(),
                                 subtree.triangle_indices.end());
   tree_.leaves += subtree.leaves;
@@ -103,8 +106,6 @@ std::uint32_t KdTreeWriter::appendSubtree(KdTree&& subtree) {
 
 KdTree KdTreeWriter::finish() {
   if (!tree_.inner_lists.empty()) tree_.inner_lists.resize(tree_.nodes.size());
-  bool boxes_used = tree_.options.traversal == Traversal::recursive || tree_.options.bounds == ChildBounds::tight;
-  if (!boxes_used) tree_.boxes.resize(1);
   tree_.boxes.shrink_to_fit();
   return std::move(tree_);
 }

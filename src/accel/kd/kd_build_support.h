@@ -63,7 +63,9 @@ class KdTreeWriter {
 public:
   explicit KdTreeWriter(const KdTreeOptions& options);
 
-  // Appends a node with its box; its triangles and kind are set later.
+  // Appends a node; its triangles and kind are set later. Its box is kept
+  // where the traversal tests node boxes (recursive, or tight bounds),
+  // else only the root's, the scene's box.
   std::uint32_t addNode(const Bounds3& box);
   // Gives an inner node its own list, the straddlers of straddle=node.
   void setInnerTriangles(std::uint32_t node, const std::vector<std::uint32_t>& triangles);
@@ -76,10 +78,10 @@ public:
   // shifted. Returns the index of its root.
   std::uint32_t appendSubtree(KdTree&& subtree);
 
-  // The nodes written so far, every box kept: a subtree for appendSubtree.
+  // The nodes written so far (and their boxes as addNode keeps them): a
+  // subtree for appendSubtree.
   KdTree subtree() { return std::move(tree_); }
 
-  // Drops the node boxes the traversal does not use.
   KdTree finish();
 
 private:
@@ -89,6 +91,7 @@ private:
   void alignToBlock();
 
   KdTree tree_;
+  bool keeps_boxes_;
 };
 
 // The leaves' triangles as blocks of the options' width
