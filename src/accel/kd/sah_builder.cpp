@@ -905,8 +905,10 @@ private:
   void partition(const std::vector<KdReference>& references, const Split& split, unsigned child_depth,
                  Children<std::vector<KdReference>>& c, std::vector<KdReference>& here) const {
     const int axis = split.axis;
-    c.below.reserve(split.below);  // the bins' counts: about as many as will come
-    c.above.reserve(split.above);
+    // The bins' counts, about as many as will come: a bound may round into
+    // the next bin, so a little more, lest a vector of millions regrow.
+    c.below.reserve(split.below + split.below / 64 + 16);
+    c.above.reserve(split.above + split.above / 64 + 16);
     BinCounts* below_bins = countsFor(c.below_cell, split.below, child_depth, c.below_bins);
     BinCounts* above_bins = countsFor(c.above_cell, split.above, child_depth, c.above_bins);
     const auto add = [](std::vector<KdReference>& side, BinCounts* bins, const KdReference& r) {
