@@ -29,6 +29,7 @@
 #include <future>
 #include <limits>
 #include <memory>
+#include <memory_resource>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -473,8 +474,12 @@ private:
     if (lineage.depth < fork_levels_ && count >= kParallelTriangles) {
       auto above_subtree = std::async(std::launch::async, [this, &c, l = child(c.above_count, false)] {
         SahBuilder builder(soup_, options_, fork_levels_);
-        if constexpr (std::is_same_v<Triangles, EventLists>) builder.rememberBoxes(c.above);
-        builder.buildChild(c.above, c.above_cell, l, c.above_count, c.above_bins);
+        if constexpr (std::is_same_v<Triangles, EventLists>) {
+          EventLists events = builder.adopt(c.above);
+          builder.buildChild(events, c.above_cell, l, c.above_count, c.above_bins);
+        } else {
+          builder.buildChild(c.above, c.above_cell, l, c.above_count, c.above_bins);
+        }
         return builder.writer_.subtree();
       });
       enterChild(c.straddler_parts, &PartBounds::below);
@@ -743,11 +748,11 @@ private:
   // children whose part shares it). The children's lists have room for the
   // straddlers' new events (with the kept ones at most two per axis each).
   void distribute(EventLists& events, const OneSided& one_sided, std::size_t straddlers, EventLists& below,
-                  EventLists& above) const {
+                  EventLists& above) {
     const std::size_t room = options_.straddle == StraddlePolicy::node ? 0 : 2 * straddlers;
     for (int axis = 0; axis < 3; ++axis) {
-      below[axis] = EventList(2 * one_sided.below + room);
-      above[axis] = EventList(2 * one_sided.above + room);
+      below[axis] = EventList(2 * one_sided.below + room, &pool_);
+      above[axis] = EventList(2 * one_sided.above + room, &pool_);
       Event* b = below[axis].data();
       Event* a = above[axis].data();
       const Event* e = events[axis].begin();
@@ -858,21 +863,27 @@ private:
     for (const StraddlerParts& p : straddlers) node_boxes_[p.triangle] = p.parts.*side;
   }
 
-  // A builder taking over a subtree: each triangle's box in its root, from
-  // the root's events.
-  void rememberBoxes(const EventLists& events) {
-    for (int axis = 0; axis < 3; ++axis)
+  // A builder taking over a subtree: the root's events copied into lists
+  // of its own pool (which the other thread's pool may not be freed into),
+  // and each triangle's box in the root, from them.
+  EventLists adopt(const EventLists& events) {
+    EventLists own;
+    for (int axis = 0; axis < 3; ++axis) {
+      own[axis] = EventList(events[axis].size(), &pool_);
       for (const Event& e : events[axis]) {
+        own[axis].push_back(e);
         Bounds3& b = node_boxes_[e.triangle()];
         if (e.type() != kEnd) b.lo[axis] = e.position();
         if (e.type() != kStart) b.hi[axis] = e.position();
       }
+    }
+    return own;
   }
 
   // The events of references in the order of their triangles, sorted.
   EventLists eventsOf(const std::vector<KdReference>& references) {
     EventLists events;
-    for (auto& list : events) list = EventList(2 * references.size());
+    for (auto& list : events) list = EventList(2 * references.size(), &pool_);
     for (const KdReference& r : references) {
       addEvents(r.triangle, r.bounds, events);
       node_boxes_[r.triangle] = r.bounds;
@@ -960,6 +971,10 @@ private:
 
   const TriangleSoup& soup_;
   const KdTreeOptions& options_;
+  // The event lists' memory: made and freed node after node, they are
+  // taken from and given back to pools of like sizes, not the heap. Its
+  // lists are freed before it (those of the members below included).
+  std::pmr::unsynchronized_pool_resource pool_{std::pmr::pool_options{0, std::size_t(1) << 17}};
   KdTreeWriter writer_;
   unsigned depth_limit_;
   unsigned fork_levels_;

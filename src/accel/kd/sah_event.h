@@ -10,6 +10,8 @@
 #include <cstdint>
 #include <cstring>
 #include <memory>
+#include <memory_resource>
+#include <utility>
 
 namespace kdtrace {
 
@@ -65,20 +67,31 @@ static_assert(sizeof(Event) == 8, "events are eight bytes");
 
 // A node's events on one axis, in order: a buffer allocated once with room
 // for all that can come, filled without the checks of growing a vector and
-// without clearing it first. Writing one past the last event is allowed
-// (the capacity counts it), so that a loop can write every event and
-// advance only past those it keeps.
+// without clearing it first. Writing up to eight events past the capacity
+// is allowed (the buffer has room for them), so that a loop can write every
+// event, or a vector of eight, and advance only past those it keeps. The
+// buffer comes from a memory resource: a build's pool, where a node's lists
+// are made and freed node after node, or the heap.
 class EventList {
 public:
   EventList() = default;
-  explicit EventList(std::size_t capacity) : events_(new Event[capacity + kSlack]), capacity_(capacity) {}
+  explicit EventList(std::size_t capacity, std::pmr::memory_resource* resource = std::pmr::new_delete_resource())
+      : resource_(resource), events_(allocate(resource, capacity)), capacity_(capacity) {}
+  EventList(EventList&& other) noexcept { swap(other); }
+  EventList& operator=(EventList&& other) noexcept {
+    EventList(std::move(other)).swap(*this);
+    return *this;
+  }
+  ~EventList() {
+    if (events_ != nullptr) resource_->deallocate(events_, bytes(capacity_), alignof(Event));
+  }
 
   std::size_t size() const { return size_; }
   bool empty() const { return size_ == 0; }
   std::size_t capacity() const { return capacity_; }
-  Event* data() { return events_.get(); }
-  const Event* begin() const { return events_.get(); }
-  const Event* end() const { return events_.get() + size_; }
+  Event* data() { return events_; }
+  const Event* begin() const { return events_; }
+  const Event* end() const { return events_ + size_; }
   const Event& operator[](std::size_t i) const { return events_[i]; }
   const Event& front() const { return events_[0]; }
   const Event& back() const { return events_[size_ - 1]; }
@@ -87,7 +100,8 @@ public:
   // Empties the list, keeping its buffer if it has room for capacity
   // events (a list reused node after node).
   void clear(std::size_t capacity) {
-    if (capacity_ < capacity) *this = EventList(capacity);
+    if (capacity_ < capacity || events_ == nullptr)
+      *this = EventList(capacity, resource_ != nullptr ? resource_ : std::pmr::new_delete_resource());
     size_ = 0;
   }
   // Sets the size after writing through data(); at most the capacity.
@@ -103,7 +117,19 @@ public:
 
 private:
   static constexpr std::size_t kSlack = 8;
-  std::unique_ptr<Event[]> events_;
+  static std::size_t bytes(std::size_t capacity) { return (capacity + kSlack) * sizeof(Event); }
+  static Event* allocate(std::pmr::memory_resource* resource, std::size_t capacity) {
+    return static_cast<Event*>(resource->allocate(bytes(capacity), alignof(Event)));
+  }
+  void swap(EventList& other) noexcept {
+    std::swap(resource_, other.resource_);
+    std::swap(events_, other.events_);
+    std::swap(size_, other.size_);
+    std::swap(capacity_, other.capacity_);
+  }
+
+  std::pmr::memory_resource* resource_ = nullptr;
+  Event* events_ = nullptr;
   std::size_t size_ = 0, capacity_ = 0;
 };
 
@@ -129,7 +155,7 @@ inline void EventList::sortFromTriangleOrder() {
   };
   for (std::size_t i = 0; i < size_; ++i)
     for (int pass = 0; pass < passes; ++pass) ++counts[pass * buckets + digit(events_[i], pass)];
-  std::unique_ptr<Event[]> sorted(new Event[capacity_ + kSlack]);
+  EventList sorted(capacity_, resource_);
   for (int pass = 0; pass < passes; ++pass) {
     std::uint32_t* bucket = &counts[pass * buckets];
     if (bucket[digit(events_[0], pass)] == size_) continue;  // one digit for all: in order
@@ -139,8 +165,8 @@ inline void EventList::sortFromTriangleOrder() {
       bucket[b] = start;
       start += n;
     }
-    for (std::size_t i = 0; i < size_; ++i) sorted[bucket[digit(events_[i], pass)]++] = events_[i];
-    events_.swap(sorted);
+    for (std::size_t i = 0; i < size_; ++i) sorted.events_[bucket[digit(events_[i], pass)]++] = events_[i];
+    std::swap(events_, sorted.events_);
   }
 }
 
