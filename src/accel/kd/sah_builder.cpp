@@ -410,7 +410,7 @@ private:
   void partEvents(EventLists& events, const Bounds3& box, const Split& split, std::size_t count, std::uint32_t node,
                   Children<EventLists>& c) {
     const OneSided one_sided = classify(events[split.axis], split);
-    const std::vector<std::uint32_t> here = openingTriangles<true>(events[0], count - one_sided.below - one_sided.above);
+    const std::vector<std::uint32_t>& here = openingTriangles<true>(events[0], count - one_sided.below - one_sided.above);
     c.below_count = one_sided.below;
     c.above_count = one_sided.above;
     if (options_.straddle == StraddlePolicy::node) {
@@ -708,9 +708,12 @@ private:
   // (Straddlers) those marked on both sides of the split. With AVX-512
   // eight events at a time: the triangles (and their fates gathered)
   // packed together and stored whole, into the room left beyond the count.
+  // Written into one list reused node after node (triangles_): the node
+  // hands it on before its children are built.
   template <bool Straddlers>
-  std::vector<std::uint32_t> openingTriangles(const EventList& list, std::size_t count) const {
-    std::vector<std::uint32_t> triangles(count + 8);
+  const std::vector<std::uint32_t>& openingTriangles(const EventList& list, std::size_t count) {
+    std::vector<std::uint32_t>& triangles = triangles_;
+    triangles.resize(count + 8);
     std::size_t k = 0;
     const Event* e = list.begin();
 #if defined(__AVX512F__) && defined(__AVX512VL__)
@@ -987,6 +990,7 @@ private:
   std::array<PositionCounts, 3> positions_;
   std::vector<float> costs_;         // and the cost of a split at each
   EventLists fresh_below_, fresh_above_;  // the straddlers' new events, reused node after node
+  std::vector<std::uint32_t> triangles_;  // a leaf's triangles or a node's straddlers (openingTriangles)
 };
 
 }  // namespace
