@@ -19,8 +19,10 @@
 
 #include "accel/kd/kd_build_support.h"
 #include "accel/kd/kd_builder.h"
+#include "accel/kd/sah_bins.h"
 #include "accel/kd/sah_event.h"
 #include "accel/kd/sah_positions.h"
+#include "accel/kd/sah_split.h"
 
 #include <algorithm>
 #include <array>
@@ -54,236 +56,6 @@ void addEvents(std::uint32_t triangle, const Bounds3& bounds, Lists& events) {
     }
   }
 }
-
-struct Split {
-  int axis = -1;
-  float position = 0;
-  bool planar_below = true;  // where triangles lying in the plane go
-  float cost = std::numeric_limits<float>::infinity();
-  // Triangles reaching below and above the plane (straddlers on both).
-  std::size_t below = 0, above = 0;
-
-  // Whether it parts the node's triangles, rather than cutting off empty
-  // space or copying them all to both sides.
-  bool parts(std::size_t count) const { return below > 0 && above > 0 && (below < count || above < count); }
-};
-
-// The SAH cost of splitting a node's box at a position on one axis, with
-// below and above triangles on the two sides (straddlers counted on both);
-// what does not depend on the position is worked out once per axis.
-class SplitCost {
-public:
-  SplitCost(const KdTreeOptions& options, const Bounds3& box, int axis, std::size_t count)
-      : lo_(box.lo[axis]), hi_(box.hi[axis]), count_(static_cast<std::int32_t>(count)),
-        straddlers_stay_(options.straddle == StraddlePolicy::node ? ~0 : 0), empty_bonus_(1 - options.empty_bonus),
-        traversal_cost_(options.traversal_cost), intersection_cost_(options.intersection_cost),
-        leaf_tests_(options.leafTestCount()) {
-    // A child's area is 2 (d1 d2 + length (d1 + d2)), d1 and d2 the extents
-    // across the axis. Areas overflow for boxes wider than about 1e19 (and
-    // their inverses for boxes narrower than about 1e-19); the SAH needs
-    // only their ratios, so such a box is measured in units of the power of
-    // two next above its widest extent (an exact scaling). Other boxes keep
-    // the unit 1: their costs are bit for bit those of the plain formulas.
-    Vec3 extent = box.extent();
-    float area = box.surfaceArea();
-    if (!std::isfinite(area) || area < std::numeric_limits<float>::min()) {
-      int exponent = 0;
-      std::frexp(std::max({extent.x, extent.y, extent.z}), &exponent);
-      unit_inverse_ = std::ldexp(1.0f, -exponent);
-      extent = extent * unit_inverse_;
-      area = Bounds3(Vec3(), extent).surfaceArea();
-    }
-    const float d1 = extent[(axis + 1) % 3], d2 = extent[(axis + 2) % 3];
-    across_ = d1 * d2;
-    around_ = d1 + d2;
-    inverse_area_ = 1 / area;
-  }
-
-  // Counts as 32-bit integers (the build takes fewer than 2^30 triangles),
-  // which SIMD converts to floats, so that a sweep's positions are costed
-  // several at once.
-  float operator()(float position, std::int32_t below, std::int32_t above) const {
-    const float p_below = 2 * (across_ + (position - lo_) * unit_inverse_ * around_) * inverse_area_;
-    const float p_above = 2 * (across_ + (hi_ - position) * unit_inverse_ * around_) * inverse_area_;
-    // With straddle=node the straddlers stay here and are tested whenever
-    // the node is visited; otherwise they count on both sides.
-    const std::int32_t straddling = (below + above - count_) & straddlers_stay_;
-    const float tests = static_cast<float>(straddling) + p_below * leaf_tests_(below - straddling) +
-                        p_above * leaf_tests_(above - straddling);
-    const float bonus = ((below == 0) | (above == 0)) ? empty_bonus_ : 1.0f;
-    return bonus * (traversal_cost_ + intersection_cost_ * tests);
-  }
-  float operator()(float position, std::size_t below, std::size_t above) const {
-    return (*this)(position, static_cast<std::int32_t>(below), static_cast<std::int32_t>(above));
-  }
-
-private:
-  // The options' figures, copied: held by value, the sweep's stores into
-  // its cost array cannot alias them, which would keep its loop from SIMD.
-  float lo_, hi_;
-  std::int32_t count_;
-  std::int32_t straddlers_stay_;  // all bits with straddle=node, else none (a mask, not a branch)
-  float empty_bonus_;  // the factor for a split cutting off empty space
-  float traversal_cost_, intersection_cost_;
-  KdTreeOptions::LeafTestCount leaf_tests_;
-  float unit_inverse_ = 1;  // the box's unit of length, inverted: 1 but for vast boxes
-  float across_, around_, inverse_area_;
-};
-
-// The first of the costs [begin, end) cheaper than bound, the first of
-// equals (end - begin if none). The least is found by SSE minima over
-// eight lanes (four at a time in two registers, as one would make each
-// wait for the one before), where a comparison per cost made the search a
-// quarter of the sweep; then its first place by a scan. min(cost, least)
-// keeps least where cost is NaN, as a comparison does.
-std::size_t firstCheapest(const float* begin, const float* end, float bound) {
-  __m128 least0 = _mm_set1_ps(bound), least1 = least0;
-  const float* c = begin;
-  for (; c + 8 <= end; c += 8) {
-    least0 = _mm_min_ps(_mm_loadu_ps(c), least0);
-    least1 = _mm_min_ps(_mm_loadu_ps(c + 4), least1);
-  }
-  alignas(16) float lanes[4];
-  _mm_store_ps(lanes, _mm_min_ps(least0, least1));
-  float least = std::min({lanes[0], lanes[1], lanes[2], lanes[3]});
-  for (; c < end; ++c) least = *c < least ? *c : least;
-  const auto count = static_cast<std::size_t>(end - begin);
-  if (!(least < bound)) return count;
-  std::size_t first = 0;
-  while (begin[first] != least) ++first;
-  return first;
-}
-
-// The binned SAH: each reference's box counted where it begins and where
-// it ends among bins per axis over the node's box, and the cost of a split
-// at each boundary between bins, with the triangles beginning in the bins
-// before it below and those ending in the bins after it above. A triangle
-// ending exactly at a boundary counts on both sides, which errs towards the
-// cost of the split, never below it. A node has a bin for every two
-// references, at most kMaxBins: costing the boundaries should not take
-// longer than counting the references.
-class BinCounts {
-public:
-  static constexpr std::size_t kMaxBins = 1024;
-
-  static std::size_t binsFor(std::size_t count) { return std::min(kMaxBins, std::max<std::size_t>(count / 2, 2)); }
-  std::size_t bins() const { return bins_; }
-
-  // Empties the bins and lays them over a node's box, as many as count
-  // references have.
-  void reset(const Bounds3& box, std::size_t count) {
-    bins_ = binsFor(count);
-    added_ = 0;
-    counts_.assign(12 * bins_, 0);
-    for (int axis = 0; axis < 3; ++axis) {
-      const float extent = box.hi[axis] - box.lo[axis];
-      scale_[axis] = extent > 0 ? static_cast<float>(bins_) / extent : 0;
-    }
-    low_origin_ = _mm_setr_ps(box.lo.x, box.lo.y, box.lo.z, 0);
-    high_origin_ = _mm_setr_ps(0, box.lo.x, box.lo.y, box.lo.z);
-    low_scale_ = _mm_setr_ps(scale_.x, scale_.y, scale_.z, 0);
-    high_scale_ = _mm_setr_ps(0, scale_.x, scale_.y, scale_.z);
-    last_bin_ = _mm_set1_ps(static_cast<float>(bins_ - 1));
-    const auto b32 = static_cast<std::int32_t>(bins_);
-    low_offset_ = _mm_setr_epi32(0, b32, 2 * b32, 0);
-    high_offset_ = _mm_setr_epi32(0, 3 * b32, 4 * b32, 5 * b32);
-  }
-
-  // Counts a reference's box. References are counted alternately in two
-  // copies of the bins: neighbouring triangles mostly fall into the same
-  // bins, and one copy would make each count wait for the one before. A
-  // box's six bins are worked out at once, in two SSE registers: its lower
-  // corner (x, y, z, and the upper x, unused) and its upper corner (the
-  // lower z, unused, and x, y, z), each loaded from within the box. The bin
-  // is the scalar formula's lane by lane: the offset over the bin width,
-  // clamped so that rounding, and NaN from an extent beyond the float
-  // range, stay in the bins (max gives its second operand, 0, for NaN),
-  // truncated. Ends count 3 * bins after the starts.
-  void add(const Bounds3& b) {
-    static_assert(sizeof(Vec3) == 3 * sizeof(float) && offsetof(Bounds3, hi) == sizeof(Vec3),
-                  "a box's six bounds lie in a row");
-    std::uint32_t* counts = counts_.data() + (added_++ & 1) * 6 * bins_;
-    alignas(16) std::uint32_t low[4], high[4];
-    _mm_store_si128(reinterpret_cast<__m128i*>(low), binsOf(&b.lo.x, low_origin_, low_scale_, low_offset_));
-    _mm_store_si128(reinterpret_cast<__m128i*>(high), binsOf(&b.lo.z, high_origin_, high_scale_, high_offset_));
-    ++counts[low[0]], ++counts[low[1]], ++counts[low[2]];
-    ++counts[high[1]], ++counts[high[2]], ++counts[high[3]];
-  }
-
-  // The cheapest split at a boundary, of count references counted over
-  // box: the counts on either side of each boundary summed first, then all
-  // boundaries costed in one loop that the compiler turns into SIMD, as
-  // the sweep does, the first of equals taken.
-  Split bestSplit(const KdTreeOptions& options, const Bounds3& box, std::size_t count) {
-    for (std::size_t k = 0; k < 6 * bins_; ++k) counts_[k] += counts_[6 * bins_ + k];
-    below_.resize(bins_);
-    above_.resize(bins_);
-    positions_.resize(bins_);
-    costs_.resize(bins_);
-    Split best;
-    for (int axis = 0; axis < 3; ++axis) {
-      if (!(scale_[axis] > 0)) continue;
-      sumSides(axis, count);
-      const float lo = box.lo[axis], hi = box.hi[axis], extent = hi - lo;
-      const float n = static_cast<float>(bins_);
-      // Boundary k lies k bins of the extent in: extent * k / n, unless the
-      // box is so wide (beyond about 1e35) that extent * n overflows; then
-      // the bins' fraction is taken first.
-      float* positions = positions_.data();
-      if (std::isfinite(extent * n)) {
-        for (std::size_t k = 1; k < bins_; ++k) positions[k] = lo + extent * static_cast<float>(k) / n;
-      } else {
-        for (std::size_t k = 1; k < bins_; ++k) positions[k] = lo + extent * (static_cast<float>(k) / n);
-      }
-      // The boundaries inside the box, a run of them (the positions are in
-      // order: each step of the formula rounds monotonically).
-      std::size_t first = 1, end = bins_;
-      while (first < end && !(lo < positions[first])) ++first;
-      while (end > first && !(positions[end - 1] < hi)) --end;
-      const SplitCost cost(options, box, axis, count);
-      const std::int32_t* below = below_.data();
-      const std::int32_t* above = above_.data();
-      float* costs = costs_.data();
-      for (std::size_t k = first; k < end; ++k) costs[k] = cost(positions[k], below[k], above[k]);
-      const std::size_t k = first + firstCheapest(costs + first, costs + end, best.cost);
-      if (k < end)
-        best = {axis, positions[k], true, costs[k], static_cast<std::size_t>(below[k]), static_cast<std::size_t>(above[k])};
-    }
-    return best;
-  }
-
-private:
-  // The triangles below and above each boundary of an axis: those
-  // beginning in the bins before it, and all but those ending there.
-  void sumSides(int axis, std::size_t count) {
-    const std::uint32_t* begins = counts_.data() + axis * bins_;
-    const std::uint32_t* ends = counts_.data() + (3 + axis) * bins_;
-    std::int32_t below = 0, above = static_cast<std::int32_t>(count);
-    for (std::size_t k = 1; k < bins_; ++k) {
-      below += static_cast<std::int32_t>(begins[k - 1]);
-      above -= static_cast<std::int32_t>(ends[k - 1]);
-      below_[k] = below;
-      above_[k] = above;
-    }
-  }
-
-  __m128i binsOf(const float* corner, __m128 origin, __m128 scale, __m128i offset) const {
-    const __m128 t = _mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(corner), origin), scale);
-    return _mm_add_epi32(_mm_cvttps_epi32(_mm_min_ps(_mm_max_ps(t, _mm_setzero_ps()), last_bin_)), offset);
-  }
-
-  std::size_t bins_ = 0;
-  std::size_t added_ = 0;
-  Vec3 scale_;
-  __m128 low_origin_, high_origin_, low_scale_, high_scale_, last_bin_;
-  __m128i low_offset_, high_offset_;
-  // Per copy, the begins of each axis, then the ends.
-  std::vector<std::uint32_t> counts_;
-  // Per boundary k of an axis, the triangles below and above it, its
-  // position and the cost of a split there.
-  std::vector<std::int32_t> below_, above_;
-  std::vector<float> positions_, costs_;
-};
 
 // What becomes of a triangle's events in a node when it is split: a bit
 // for each axis, kind (start or planar, end) and child (keptBit), set
@@ -652,22 +424,17 @@ private:
     const std::uint32_t plane = Event::keyOf(split.position);
     OneSided one_sided;
     const Event* e = list.begin();
-#if defined(__AVX512F__) && defined(__AVX512VL__)
+#if KDTRACE_EVENT_VECTORS
     {
-      const auto* raw = reinterpret_cast<const long long*>(e);
       const std::size_t n = list.size();
       const __m256i plane_key = _mm256_set1_epi32(static_cast<int>(plane));
-      const __m256i triangle_mask = _mm256_set1_epi32(Event::kTriangleLimit - 1);
       const __m256i below_fate = _mm256_set1_epi32(kBelow), above_fate = _mm256_set1_epi32(kAbove);
       const __m256i both_fate = _mm256_set1_epi32(kBoth);
       const __mmask8 in_plane_below = split.planar_below ? 0xff : 0;
       std::size_t i = 0;
       for (; i + 8 <= n; i += 8) {
-        const __m512i block = _mm512_loadu_si512(raw + i);
-        const __m256i low = _mm512_maskz_cvtepi64_epi32(0xff, block);
-        const __m256i key = _mm512_maskz_cvtepi64_epi32(0xff, _mm512_maskz_srli_epi64(0xff, block, 32));
-        const __m256i type = _mm256_srli_epi32(low, Event::kTypeShift);
-        const __m256i triangle = _mm256_and_si256(low, triangle_mask);
+        const EventLanes block(e + i);
+        const __m256i key = block.positionKeys(), type = block.types(), triangle = block.triangles();
         const __mmask8 before = _mm256_cmplt_epu32_mask(key, plane_key);
         const __mmask8 at = _mm256_cmpeq_epi32_mask(key, plane_key);
         const __mmask8 lying = _mm256_cmpeq_epi32_mask(type, _mm256_set1_epi32(kPlanar));
@@ -716,16 +483,14 @@ private:
     triangles.resize(count + 8);
     std::size_t k = 0;
     const Event* e = list.begin();
-#if defined(__AVX512F__) && defined(__AVX512VL__)
+#if KDTRACE_EVENT_VECTORS
     {
-      const auto* raw = reinterpret_cast<const long long*>(e);
       const std::size_t n = list.size();
-      const __m256i triangle_mask = _mm256_set1_epi32(Event::kTriangleLimit - 1);
       std::size_t i = 0;
       for (; i + 8 <= n; i += 8) {
-        const __m256i low = _mm512_maskz_cvtepi64_epi32(0xff, _mm512_loadu_si512(raw + i));
-        const __m256i triangle = _mm256_and_si256(low, triangle_mask);
-        __mmask8 taken = _mm256_cmpneq_epi32_mask(_mm256_srli_epi32(low, Event::kTypeShift), _mm256_set1_epi32(kEnd));
+        const EventLanes block(e + i);
+        const __m256i triangle = block.triangles();
+        __mmask8 taken = _mm256_cmpneq_epi32_mask(block.types(), _mm256_set1_epi32(kEnd));
         if constexpr (Straddlers) {
           const __m256i fate = _mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), taken, triangle,
                                                             reinterpret_cast<const int*>(fate_.data()), 4);
@@ -760,28 +525,24 @@ private:
       Event* a = above[axis].data();
       const Event* e = events[axis].begin();
       const Event* const end = events[axis].end();
-#if defined(__AVX512F__) && defined(__AVX512VL__)
+#if KDTRACE_EVENT_VECTORS
       {
-        const auto* raw = reinterpret_cast<const long long*>(e);
         const std::size_t n = events[axis].size();
-        const __m256i triangle_mask = _mm256_set1_epi32(Event::kTriangleLimit - 1);
         const __m256i start_shift = _mm256_set1_epi32(keptBit(axis, false, 0));
         const __m256i end_shift = _mm256_set1_epi32(keptBit(axis, true, 0));
         const __m256i one = _mm256_set1_epi32(1), two = _mm256_set1_epi32(2);
         std::size_t i = 0;
         for (; i + 8 <= n; i += 8) {
-          const __m512i block = _mm512_loadu_si512(raw + i);
-          const __m256i low = _mm512_maskz_cvtepi64_epi32(0xff, block);
-          const __m256i triangle = _mm256_and_si256(low, triangle_mask);
-          const __mmask8 is_end = _mm256_cmpeq_epi32_mask(_mm256_srli_epi32(low, Event::kTypeShift), _mm256_setzero_si256());
-          const __m256i fate = _mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), 0xff, triangle,
+          const EventLanes block(e + i);
+          const __mmask8 is_end = _mm256_cmpeq_epi32_mask(block.types(), _mm256_set1_epi32(kEnd));
+          const __m256i fate = _mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), 0xff, block.triangles(),
                                                             reinterpret_cast<const int*>(fate_.data()), 4);
           const __m256i shift = _mm256_mask_blend_epi32(is_end, start_shift, end_shift);
           const __m256i kept = _mm256_srlv_epi32(fate, shift);
           const __mmask8 to_below = _mm256_test_epi32_mask(kept, one);
           const __mmask8 to_above = _mm256_test_epi32_mask(kept, two);
-          _mm512_storeu_si512(b, _mm512_maskz_compress_epi64(to_below, block));
-          _mm512_storeu_si512(a, _mm512_maskz_compress_epi64(to_above, block));
+          _mm512_storeu_si512(b, _mm512_maskz_compress_epi64(to_below, block.events));
+          _mm512_storeu_si512(a, _mm512_maskz_compress_epi64(to_above, block.events));
           b += __builtin_popcount(to_below);
           a += __builtin_popcount(to_above);
         }

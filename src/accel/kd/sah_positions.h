@@ -15,9 +15,6 @@
 #include <cstdint>
 #include <memory>
 
-#if defined(__AVX512F__) && defined(__AVX512VL__)
-#include <immintrin.h>
-#endif
 
 namespace kdtrace {
 
@@ -53,7 +50,7 @@ private:
   // Tallies the events from where the tally stands to the last; returns
   // the number of positions.
   std::size_t tallyScalar(const EventList& events, Progress at);
-#if defined(__AVX512F__) && defined(__AVX512VL__)
+#if KDTRACE_EVENT_VECTORS
   // Tallies events eight at a time while an event follows them.
   Progress tallyVectors(const EventList& events);
 #endif
@@ -78,7 +75,7 @@ inline void PositionCounts::reserve(std::size_t capacity) {
 inline void PositionCounts::tally(const EventList& events) {
   reserve(events.size());
   key_[0] = started_[0] = planar_[0] = ended_[0] = 0;
-#if defined(__AVX512F__) && defined(__AVX512VL__)
+#if KDTRACE_EVENT_VECTORS
   size_ = tallyScalar(events, tallyVectors(events));
 #else
   size_ = tallyScalar(events, Progress());
@@ -117,7 +114,7 @@ inline std::size_t PositionCounts::tallyScalar(const EventList& events, Progress
   return out;
 }
 
-#if defined(__AVX512F__) && defined(__AVX512VL__)
+#if KDTRACE_EVENT_VECTORS
 // Eight events at a time: their keys and types in eight 32-bit lanes; the
 // three counts packed in one lane each (10 bits apiece, at most eight in a
 // block) and summed across the lanes in three steps; the lanes of the last
@@ -125,21 +122,15 @@ inline std::size_t PositionCounts::tallyScalar(const EventList& events, Progress
 // together and stored whole (the arrays have a vector's room beyond).
 inline PositionCounts::Progress PositionCounts::tallyVectors(const EventList& events) {
   const std::size_t n = events.size();
-  const auto* raw = reinterpret_cast<const std::uint64_t*>(events.begin());
-  static_assert(sizeof(Event) == sizeof(std::uint64_t), "an event is its key");
   const __m256i zero = _mm256_setzero_si256(), one = _mm256_set1_epi32(1), field = _mm256_set1_epi32(0x3ff);
   const __m256i last_lane = _mm256_set1_epi32(7);
-  // An event's key is its high 32 bits; its type the top two of the low.
-  // (The zero-masked forms: GCC 12 warns of the others' undefined lanes.)
-  const auto lowHalves = [](__m512i events) { return _mm512_maskz_cvtepi64_epi32(0xff, events); };
-  const auto highHalves = [&](__m512i events) { return lowHalves(_mm512_maskz_srli_epi64(0xff, events, 32)); };
   __m256i started = zero, planar = zero, ended = zero;  // the counts before the block, in every lane
   std::size_t i = 0, out = 1;
   for (; i + 8 < n; i += 8) {
-    const __m512i block = _mm512_loadu_si512(raw + i);
-    const __m256i key = highHalves(block);
-    const __m256i next_key = highHalves(_mm512_loadu_si512(raw + i + 1));
-    const __m256i type = _mm256_srli_epi32(lowHalves(block), 30);
+    const EventLanes block(events.begin() + i);
+    const __m256i key = block.positionKeys();
+    const __m256i next_key = EventLanes(events.begin() + i + 1).positionKeys();
+    const __m256i type = block.types();
     // kEnd 0, kPlanar 1, kStart 2: started for 1 and 2, planar for 1,
     // ended for 0 and 1.
     const __m256i is_started = _mm256_min_epu32(type, one);
