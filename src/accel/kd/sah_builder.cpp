@@ -15,7 +15,9 @@
 // mispredicted branch per event cost as much as the rest of the work. The
 // sweep first writes each position's running counts, then costs the
 // positions; classification and distribution write every event and advance
-// by what it is.
+// by what it is. Where the processor has AVX-512 these loops take eight
+// events at a time (KDTRACE_EVENT_VECTORS, sah_event.h), and the lists'
+// memory comes from a pool per builder.
 
 #include "accel/kd/kd_build_support.h"
 #include "accel/kd/kd_builder.h"
@@ -148,8 +150,7 @@ private:
     Split split;
     // An empty node is a leaf whatever the leaf size; nor may it tally its
     // events: the sibling it was cut off from may be about to use its own.
-    if (count > 0 && count >= options_.leaf_size && lineage.depth < depth_limit_)
-      split = bestSplit(events, box, count, lineage.tallied);
+    if (count > 0 && maySplit(count, lineage.depth)) split = bestSplit(events, box, count, lineage.tallied);
     if (!worthSplitting(split, count, lineage)) {
       writer_.makeLeaf(node, openingTriangles<false>(events[0], count), lineage.depth);
       return;
@@ -207,7 +208,7 @@ private:
   void buildBinnedNode(std::vector<KdReference>& references, const Bounds3& box, Lineage lineage,
                        BinCounts& counted) {
     const std::size_t count = references.size();
-    if (options_.binned_above == 0 || count < options_.binned_above) {
+    if (!binned(count)) {
       EventLists events = eventsOf(references);
       std::vector<KdReference>().swap(references);
       buildNode(events, box, lineage, count);
@@ -215,7 +216,7 @@ private:
     }
     std::uint32_t node = writer_.addNode(box);
     Split split;
-    if (count >= options_.leaf_size && lineage.depth < depth_limit_) split = bestBinnedSplit(references, box, count, counted);
+    if (maySplit(count, lineage.depth)) split = bestBinnedSplit(references, box, count, counted);
     if (!worthSplitting(split, count, lineage)) {
       writer_.makeLeaf(node, trianglesOf(references), lineage.depth);
       return;
@@ -300,6 +301,13 @@ private:
                   BinCounts& counted) {
     const Bounds3 box = options_.bounds == ChildBounds::tight ? tightBox(references, cell) : cell;
     buildBinnedNode(references, box, lineage, counted);
+  }
+
+  // Whether a node of count triangles is split by binning its references
+  // (else by its events), and whether a node may be split at all.
+  bool binned(std::size_t count) const { return options_.binned_above > 0 && count >= options_.binned_above; }
+  bool maySplit(std::size_t count, unsigned depth) const {
+    return count >= options_.leaf_size && depth < depth_limit_;
   }
 
   // The references the children hold between them when below and above
@@ -712,9 +720,7 @@ private:
   // binned over that cell (as a binned node that may be split, not shrunk
   // to tight bounds); else none.
   BinCounts* countsFor(const Bounds3& cell, std::size_t count, unsigned depth, BinCounts& bins) const {
-    const bool binned = options_.binned_above > 0 && count >= options_.binned_above &&
-                        count >= options_.leaf_size && depth < depth_limit_ && options_.bounds == ChildBounds::cell;
-    if (!binned) return nullptr;
+    if (!binned(count) || !maySplit(count, depth) || options_.bounds != ChildBounds::cell) return nullptr;
     bins.reset(cell, count);
     return &bins;
   }
@@ -736,8 +742,8 @@ private:
   const TriangleSoup& soup_;
   const KdTreeOptions& options_;
   // The event lists' memory: made and freed node after node, they are
-  // taken from and given back to pools of like sizes, not the heap. Its
-  // lists are freed before it (those of the members below included).
+  // taken from and given back to pools of like sizes, not the heap.
+  // Declared before the members, so that it outlives any list they hold.
   std::pmr::unsynchronized_pool_resource pool_{std::pmr::pool_options{0, std::size_t(1) << 17}};
   KdTreeWriter writer_;
   unsigned depth_limit_;

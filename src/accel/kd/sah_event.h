@@ -129,8 +129,7 @@ public:
   // Empties the list, keeping its buffer if it has room for capacity
   // events (a list reused node after node).
   void clear(std::size_t capacity) {
-    if (capacity_ < capacity || events_ == nullptr)
-      *this = EventList(capacity, resource_ != nullptr ? resource_ : std::pmr::new_delete_resource());
+    if (capacity_ < capacity || events_ == nullptr) *this = EventList(capacity, resource_);
     size_ = 0;
   }
   // Sets the size after writing through data(); at most the capacity.
@@ -157,7 +156,7 @@ private:
     std::swap(capacity_, other.capacity_);
   }
 
-  std::pmr::memory_resource* resource_ = nullptr;
+  std::pmr::memory_resource* resource_ = std::pmr::new_delete_resource();
   Event* events_ = nullptr;
   std::size_t size_ = 0, capacity_ = 0;
 };
