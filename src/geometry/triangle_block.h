@@ -10,6 +10,7 @@
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 
 namespace kdtrace {
 
@@ -21,7 +22,12 @@ struct alignas(alignof(LanesType)) TriangleBlock {
   // [component][lane], components x, y, z of a, then of e1, then of e2.
   float a[3][kWidth], e1[3][kWidth], e2[3][kWidth];
 
-  TriangleBlock() {
+  // Uninitialised, so that a tree's blocks are written once, by the thread
+  // that fills them (makeLeafBlocks): clear() empties a block.
+  TriangleBlock() = default;
+
+  // Every lane empty.
+  void clear() {
     const float nan = std::numeric_limits<float>::quiet_NaN();
     for (int axis = 0; axis < 3; ++axis)
       for (int lane = 0; lane < kWidth; ++lane) a[axis][lane] = e1[axis][lane] = e2[axis][lane] = nan;
@@ -56,5 +62,6 @@ private:
 using TriangleBlock4 = TriangleBlock<Lanes4>;
 using TriangleBlock8 = TriangleBlock<Lanes8>;
 static_assert(sizeof(TriangleBlock4) == 144 && sizeof(TriangleBlock8) == 288, "36 bytes a triangle");
+static_assert(std::is_trivially_default_constructible_v<TriangleBlock8>, "blocks are written once, when filled");
 
 }  // namespace kdtrace

@@ -80,7 +80,7 @@ TEST(KdStructure, EveryHittableTriangleIsStoredAndDegenerateInputStaysBounded) {
 template <typename Lanes>
 void expectLeafBlocksHoldTheLeaves(const KdTree& tree, const TriangleSoup& soup) {
   constexpr std::uint32_t kWidth = Lanes::kWidth;
-  const std::vector<TriangleBlock<Lanes>>& blocks = tree.leafBlocks(Lanes());
+  const LeafBlocks<TriangleBlock<Lanes>>& blocks = tree.leafBlocks(Lanes());
   ASSERT_EQ(blocks.size(), (tree.triangle_indices.size() + kWidth - 1) / kWidth);
   std::vector<bool> covered(kWidth * blocks.size(), false);
   for (const KdNode& node : tree.nodes) {
@@ -228,6 +228,39 @@ TEST(KdStructure, ParallelBuildGivesTheSameTree) {
     const KdTree one = buildKdTree(soup, options);
     options.build_threads = 4;
     expectSameTree(one, buildKdTree(soup, options));
+  }
+}
+
+// The leaf blocks are filled by the build's threads, each a share of the
+// nodes and the blocks their leaves hold (kParallelBlocks: from 16,384
+// blocks): the same blocks, byte for byte, as one thread fills, the lanes
+// that no leaf covers (the padding, and inner lists with straddle=node)
+// empty.
+TEST(KdStructure, LeafBlocksAreTheSameWhateverTheThreads) {
+  const TriangleSoup soup(makeTeapot(40));
+  for (auto [straddle, width] : {std::pair{StraddlePolicy::clip, 8u}, std::pair{StraddlePolicy::node, 4u}}) {
+    SCOPED_TRACE(toString(straddle) + ", blocks of " + std::to_string(width));
+    KdTreeOptions options = fastOptions();
+    options.straddle = straddle;
+    options.leaf_block_width = width;
+    options.build_threads = 1;
+    const KdTree one = buildKdTree(soup, options);
+    options.build_threads = 3;
+    const KdTree three = buildKdTree(soup, options);
+    expectSameTree(one, three);
+    const auto bytes = [](const auto& blocks) {
+      const auto* data = reinterpret_cast<const unsigned char*>(blocks.data());
+      return std::vector<unsigned char>(data, data + blocks.size() * sizeof(blocks[0]));
+    };
+    if (width == 4) {
+      ASSERT_GE(three.blocks4.size(), std::size_t(1) << 14);
+      EXPECT_TRUE(bytes(one.blocks4) == bytes(three.blocks4));
+      expectLeafBlocksHoldTheLeaves<Lanes4>(three, soup);
+    } else {
+      ASSERT_GE(three.blocks8.size(), std::size_t(1) << 14);
+      EXPECT_TRUE(bytes(one.blocks8) == bytes(three.blocks8));
+      expectLeafBlocksHoldTheLeaves<Lanes8>(three, soup);
+    }
   }
 }
 

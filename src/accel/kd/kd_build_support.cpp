@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <thread>
 
 namespace kdtrace {
 
@@ -49,6 +50,7 @@ std::uint32_t KdTreeWriter::addNode(const Bounds3& box) {
 }
 
 TriangleRun KdTreeWriter::appendTriangles(const std::vector<std::uint32_t>& triangles) {
+  alignToBlock();
   TriangleRun run{static_cast<std::uint32_t>(tree_.triangle_indices.size()),
                   static_cast<std::uint32_t>(triangles.size())};
   tree_.triangle_indices.insert(tree_.triangle_indices.end(), triangles.begin(), triangles.end());
@@ -70,8 +72,9 @@ void KdTreeWriter::setInnerTriangles(std::uint32_t node, const std::vector<std::
 }
 
 void KdTreeWriter::makeLeaf(std::uint32_t node, const std::vector<std::uint32_t>& triangles, unsigned depth) {
-  if (!triangles.empty()) alignToBlock();
-  tree_.nodes[node].makeLeaf(appendTriangles(triangles));
+  // An empty leaf's run is {0, 0}, not where the references happen to end,
+  // so that it is the same whichever writer (thread) wrote it.
+  tree_.nodes[node].makeLeaf(triangles.empty() ? TriangleRun{} : appendTriangles(triangles));
   ++tree_.leaves;
   tree_.max_depth = std::max(tree_.max_depth, depth);
 }
@@ -82,7 +85,7 @@ std::uint32_t KdTreeWriter::appendSubtree(KdTree&& subtree) {
   const auto base_reference = static_cast<std::uint32_t>(tree_.triangle_indices.size());
   for (KdNode node : subtree.nodes) {
     if (node.isLeaf()) {
-      node.first += base_reference;
+      if (!node.isEmptyLeaf()) node.first += base_reference;
     } else {
       node.bits += base_node << 2;  // the above child's index
     }
@@ -114,20 +117,66 @@ void KdTreeWriter::makeInner(std::uint32_t node, int axis, float split, std::uin
   tree_.nodes[node].makeInner(axis, split, above_child);
 }
 
+namespace {
+
+// Trees with fewer blocks are filled on one thread: starting another costs
+// more than it saves.
+constexpr std::size_t kParallelBlocks = std::size_t(1) << 14;
+
+// The first block of the first leaf with triangles among nodes [node, end),
+// or no_leaf if there is none.
+std::size_t firstLeafBlock(const KdTree& tree, std::size_t node, std::size_t end, std::size_t width, std::size_t no_leaf) {
+  for (; node < end; ++node) {
+    const KdNode& n = tree.nodes[node];
+    if (n.isLeaf() && n.leafTriangles().count > 0) return n.leafTriangles().first / width;
+  }
+  return no_leaf;
+}
+
+// Fills blocks [first_block, end_block), which hold the runs of the leaves
+// among nodes [first_node, end_node) and of no others: every lane emptied,
+// then each run's set.
 template <typename Block>
-std::vector<Block> makeLeafBlocks(const KdTree& tree, const TriangleSoup& soup) {
+void fillLeafBlocks(const KdTree& tree, const TriangleSoup& soup, LeafBlocks<Block>& blocks, std::size_t first_node,
+                    std::size_t end_node, std::size_t first_block, std::size_t end_block) {
   constexpr std::uint32_t kWidth = Block::kWidth;
-  std::vector<Block> blocks((tree.triangle_indices.size() + kWidth - 1) / kWidth);
-  for (const KdNode& node : tree.nodes) {
-    if (!node.isLeaf()) continue;
-    const TriangleRun run = node.leafTriangles();
+  for (std::size_t k = first_block; k < end_block; ++k) blocks[k].clear();
+  for (std::size_t node = first_node; node < end_node; ++node) {
+    if (!tree.nodes[node].isLeaf()) continue;
+    const TriangleRun run = tree.nodes[node].leafTriangles();
     for (std::uint32_t i = run.first; i < run.first + run.count; ++i) {
       const std::uint32_t triangle = tree.triangle_indices[i];
       blocks[i / kWidth].set(static_cast<int>(i % kWidth), soup.corners[triangle]);
     }
   }
+}
+
+// The blocks of a tree's leaves, its nodes shared out between the build's
+// threads. Leaves lie in the order of their runs, and each run begins a
+// block, so a share of the nodes fills a share of the blocks that no other
+// touches: from its first leaf's first block to the next share's.
+template <typename Block>
+LeafBlocks<Block> makeLeafBlocks(const KdTree& tree, const TriangleSoup& soup) {
+  constexpr std::size_t kWidth = Block::kWidth;
+  LeafBlocks<Block> blocks((tree.triangle_indices.size() + kWidth - 1) / kWidth);
+  const std::size_t nodes = tree.nodes.size();
+  const std::size_t shares = blocks.size() < kParallelBlocks ? 1 : tree.options.buildThreadCount();
+  std::vector<std::size_t> first_node(shares + 1), first_block(shares + 1, blocks.size());
+  for (std::size_t s = 0; s <= shares; ++s) first_node[s] = nodes * s / shares;
+  first_block[0] = 0;
+  for (std::size_t s = shares - 1; s > 0; --s)
+    first_block[s] = firstLeafBlock(tree, first_node[s], first_node[s + 1], kWidth, first_block[s + 1]);
+  const auto fill = [&](std::size_t s) {
+    fillLeafBlocks<Block>(tree, soup, blocks, first_node[s], first_node[s + 1], first_block[s], first_block[s + 1]);
+  };
+  std::vector<std::thread> helpers;
+  for (std::size_t s = 1; s < shares; ++s) helpers.emplace_back(fill, s);
+  fill(0);
+  for (std::thread& helper : helpers) helper.join();
   return blocks;
 }
+
+}  // namespace
 
 void addLeafBlocks(KdTree& tree, const TriangleSoup& soup) {
   if (tree.options.leaf_block_width == 4) tree.blocks4 = makeLeafBlocks<TriangleBlock4>(tree, soup);

@@ -85,6 +85,7 @@ public:
   KdTree finish();
 
 private:
+  // Appends a run, beginning a block (alignToBlock).
   TriangleRun appendTriangles(const std::vector<std::uint32_t>& triangles);
   // With leaf blocks: pads the references so that the next run begins a
   // block.

@@ -1,5 +1,8 @@
 #include "accel/kd/kd_options.h"
 
+#include <algorithm>
+#include <thread>
+
 namespace kdtrace {
 
 KdTreeOptions classicOptions() { return KdTreeOptions{}; }
@@ -20,6 +23,10 @@ KdTreeOptions fastOptions() {
   options.termination_factor = 1.3f;
   options.extra_depth = 4;
   return options;
+}
+
+unsigned KdTreeOptions::buildThreadCount() const {
+  return build_threads > 0 ? build_threads : std::max(1u, std::thread::hardware_concurrency());
 }
 
 std::string toString(SplitMethod m) { return m == SplitMethod::middle ? "middle" : "sah"; }

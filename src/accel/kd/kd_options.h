@@ -72,9 +72,11 @@ struct KdTreeOptions {
   // bin of the exact ones, which matters little in nodes this large.
   unsigned binned_above = 0;
 
-  // Threads building subtrees of the SAH tree (0: all cores). The tree is
-  // the same, node for node, whatever the number.
+  // Threads building subtrees of the SAH tree and filling the leaf blocks
+  // (0: all cores). The tree is the same, node for node, whatever the
+  // number.
   unsigned build_threads = 0;
+  unsigned buildThreadCount() const;
 
   bool usesMailbox() const { return straddle != StraddlePolicy::node; }
 

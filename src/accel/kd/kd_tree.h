@@ -4,6 +4,7 @@
 // above child wherever its subtree starts; leaves as runs of triangle
 // indices.
 
+#include "accel/default_init_allocator.h"
 #include "accel/kd/kd_options.h"
 #include "geometry/bounds3.h"
 #include "geometry/triangle_block.h"
@@ -50,6 +51,11 @@ struct KdNode {
 };
 static_assert(sizeof(KdNode) == 8, "nodes are eight bytes");
 
+// A tree's leaf blocks, left unwritten as the vector grows (the threads
+// filling them write each once).
+template <typename Block>
+using LeafBlocks = std::vector<Block, DefaultInitAllocator<Block>>;
+
 struct KdTree {
   KdTreeOptions options;
   std::vector<KdNode> nodes;
@@ -58,12 +64,14 @@ struct KdTree {
   // Each node's box (its cell, or its tight box) where the traversal needs
   // them: recursive, or tight bounds. Otherwise the root's alone.
   std::vector<Bounds3> boxes;
-  // With leaf blocks of width w each leaf's run begins at a multiple of w,
-  // so that block first / w onwards holds its triangles; the gaps between
-  // runs repeat a triangle and belong to no run.
+  // With leaf blocks of width w each run (a leaf's or an inner list's)
+  // begins at a multiple of w, so that block first / w onwards holds a
+  // leaf's triangles, and a subtree written on another thread and appended
+  // lies as one thread would write it; the gaps between runs repeat a
+  // triangle and belong to no run. An empty leaf's run is {0, 0}.
   std::vector<std::uint32_t> triangle_indices;
-  std::vector<TriangleBlock4> blocks4;  // the leaf blocks of width 4
-  std::vector<TriangleBlock8> blocks8;  // or 8
+  LeafBlocks<TriangleBlock4> blocks4;  // the leaf blocks of width 4
+  LeafBlocks<TriangleBlock8> blocks8;  // or 8
 
   // Figures of the build.
   unsigned max_depth = 0;
@@ -78,8 +86,8 @@ struct KdTree {
     return inner_lists.empty() ? TriangleRun{} : inner_lists[index];
   }
 
-  const std::vector<TriangleBlock4>& leafBlocks(Lanes4) const { return blocks4; }
-  const std::vector<TriangleBlock8>& leafBlocks(Lanes8) const { return blocks8; }
+  const LeafBlocks<TriangleBlock4>& leafBlocks(Lanes4) const { return blocks4; }
+  const LeafBlocks<TriangleBlock8>& leafBlocks(Lanes8) const { return blocks8; }
 
   std::size_t bytes() const {
     return nodes.size() * sizeof(KdNode) + inner_lists.size() * sizeof(TriangleRun) +

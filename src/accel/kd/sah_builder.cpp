@@ -36,7 +36,6 @@
 #include <memory_resource>
 #include <stdexcept>
 #include <string>
-#include <thread>
 #include <type_traits>
 
 #include <immintrin.h>
@@ -765,7 +764,7 @@ private:
 KdTree buildSahTree(const TriangleSoup& soup, const KdTreeOptions& options) {
   if (soup.size() >= Event::kTriangleLimit)
     throw std::length_error("the SAH build takes at most " + std::to_string(Event::kTriangleLimit - 1) + " triangles");
-  unsigned threads = options.build_threads > 0 ? options.build_threads : std::max(1u, std::thread::hardware_concurrency());
+  const unsigned threads = options.buildThreadCount();
   unsigned fork_levels = 0;
   while ((1u << fork_levels) < threads) ++fork_levels;
   return SahBuilder(soup, options, fork_levels).build();
