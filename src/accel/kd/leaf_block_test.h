@@ -48,8 +48,9 @@ bool testLeafBlocks(const KdTree& tree, TriangleRun run, const MollerTrumboreTes
     t.store(ts);
     u.store(us);
     v.store(vs);
-    for (std::uint32_t lane = 0; lane < kWidth; ++lane) {
-      if (!(mask >> lane & 1)) continue;
+    // The hit lanes in order, one bit at a time.
+    for (unsigned lanes = static_cast<unsigned>(mask); lanes != 0; lanes &= lanes - 1) {
+      const auto lane = static_cast<std::uint32_t>(__builtin_ctz(lanes));
       counter.found();
       const std::uint32_t triangle = tree.triangle_indices[first + lane];
       if (!(ts[lane] <= t_max) || !replacesNearest(found, ts[lane], t_max, triangle, nearest.triangle)) continue;
