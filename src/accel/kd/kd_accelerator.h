@@ -174,9 +174,11 @@ private:
   template <typename Test, bool AnyHit, bool Tight, bool InnerLists, bool Counting>
   void visitBoxesOrCellsInOrder(const Ray& ray, Search<Test>& search, Hit& nearest,
                                 QueryContext<Counting>& context) const {
-    const AxisRay axis_ray = Tight ? AxisRay() : AxisRay(ray);
     float t_enter, t_exit;
     if (!tree_.boxes[0].intersect(ray, search.t_max, t_enter, t_exit)) return;
+    // Its three divisions after the scene box's test, which half of the
+    // benchmark's primary rays fail.
+    const AxisRay axis_ray = Tight ? AxisRay() : AxisRay(ray);
     // Not clipped in place: the out-of-line test would take current's
     // address, and current would then live in memory, not in registers.
     TraversalEntry current{0, t_enter, t_exit};
