@@ -47,6 +47,15 @@ namespace {
 // more leaves the dragon's tree too shallow.) Nodes of 1024 triangles or
 // more are split by binning: builds a quarter sooner on the large scenes
 // at the same traversal work (steps and tests per ray within 1 %).
+//
+// On large scenes, from kLargeScene triangles, the quickest trace costs a
+// block's test at half a step: its leaves are fuller and its tree has a
+// third fewer nodes. A step there waits on a node the caches (and the
+// TLB) seldom hold, where a leaf's blocks are read together; on the
+// course's teapot, whose tree fits the caches, half a step traced 8 %
+// slower, on the 100k teapot single rays 2 % faster and packets 2 to 5 %
+// slower, on the dragon and the 1.6 M teapot 4 to 9 % faster (and the
+// trees were built a quarter sooner).
 AcceleratorArguments quickestTrace() {
   AcceleratorArguments a;
   a.accel = "fast";
@@ -58,6 +67,9 @@ AcceleratorArguments quickestTrace() {
   a.binned_above = 1024;
   return a;
 }
+
+constexpr std::size_t kLargeScene = std::size_t(1) << 19;
+constexpr float kLargeSceneIntersectionCost = 0.5f;
 
 struct BenchArguments {
   std::vector<std::string> scenes = {"teapot", "teapot-100k", "teapot-1.6m", "dragon"};
@@ -71,7 +83,15 @@ struct BenchArguments {
   std::string test = "moller-trumbore";  // the engine's: moller-trumbore or optimized
   AcceleratorArguments accelerator = quickestTrace();
   AcceleratorChoice choice;  // from accelerator, once parsed
+  bool intersection_cost_given = false;  // --intersection-cost: for every scene
 };
+
+// The engine's tree for a scene of this many triangles.
+KdTreeOptions treeOptions(const BenchArguments& a, std::size_t triangles) {
+  KdTreeOptions options = a.choice.kd;
+  if (!a.intersection_cost_given && triangles >= kLargeScene) options.intersection_cost = kLargeSceneIntersectionCost;
+  return options;
+}
 
 struct BenchScene {
   std::string name;
@@ -216,7 +236,7 @@ nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments&
   for (std::size_t i = 0; i < counts; ++i) {
     for (int run = 0; run < a.runs; ++run) {
       if (with_engine) {
-        KdTreeOptions options = a.choice.kd;
+        KdTreeOptions options = treeOptions(a, soup.size());
         options.build_threads = static_cast<unsigned>(a.threads[i]);
         engines[i] = std::make_unique<KdAccelerator>(soup, buildKdTree(soup, options));
         engine_builds[i].push_back(engines[i]->tree().build_seconds);
@@ -247,7 +267,10 @@ nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments&
   result["triangles"] = scene.mesh.triangles.size();
   result["image"] = std::to_string(size) + " x " + std::to_string(size);
   result["camera"] = scene.course_camera ? "course" : "auto";
-  if (with_engine) result["tree_bytes_per_triangle"] = double(engines.front()->tree().bytes()) / double(soup.size());
+  if (with_engine) {
+    result["tree_bytes_per_triangle"] = double(engines.front()->tree().bytes()) / double(soup.size());
+    result["intersection_cost"] = treeOptions(a, soup.size()).intersection_cost;
+  }
   for (const Measurement& m : measurements) {
     const double seconds = median(m.times);
     const double rays = double(size) * size + double(m.counts.hits);
@@ -272,7 +295,8 @@ void printScene(const nlohmann::ordered_json& s) {
               std::to_string(s["triangles"].get<std::size_t>()).c_str(), s["image"].get<std::string>().c_str(),
               s["camera"].get<std::string>().c_str());
   if (s.contains("tree_bytes_per_triangle"))
-    std::printf("; tree %.1f bytes per triangle", s["tree_bytes_per_triangle"].get<double>());
+    std::printf("; tree %.1f bytes per triangle, intersection cost %g", s["tree_bytes_per_triangle"].get<double>(),
+                s["intersection_cost"].get<double>());
   std::printf("\n");
   std::printf("  %-13s %-8s %7s %9s %10s %9s %9s %9s %8s\n", "system", "rays", "threads", "build s", "trace ms",
               "Mrays/s", "hits", "occluded", "/ embree");
@@ -327,7 +351,7 @@ void scalingStudy(const BenchArguments& a) {
     if (soup.size() <= 7000) engine("brute", BruteForce(soup), 0.0, 1, OptimizedTest{});
     const KdAccelerator classic(soup, buildKdTree(soup, classicOptions()));
     engine("classic", classic, classic.tree().build_seconds, a.runs, OptimizedTest{});
-    KdTreeOptions engine_options = a.choice.kd;
+    KdTreeOptions engine_options = treeOptions(a, soup.size());
     engine_options.build_threads = 1;
     const KdAccelerator tree(soup, buildKdTree(soup, engine_options));
     withEngineTest(a.test, [&](auto test) { engine("kdtrace", tree, tree.tree().build_seconds, a.runs, test); });
@@ -359,15 +383,20 @@ void run(const BenchArguments& a) {
   all["runs"] = a.runs;
   all["accelerator"] = configuration(a.choice);
   all["test"] = a.test;
+  if (!a.intersection_cost_given)
+    all["large_scenes"] = {{"from_triangles", kLargeScene}, {"intersection_cost", kLargeSceneIntersectionCost}};
 #ifdef KDTRACE_HAVE_EMBREE
   all["embree"] = RTC_VERSION_STRING;
 #else
   all["embree"] = nullptr;
   std::cerr << "bench: built without Embree (install libembree-dev and rebuild): the engine alone\n";
 #endif
-  std::printf("kdtrace bench on %s, %u cores; medians of %d runs; kdtrace %s, test %s: %s\n",
+  std::printf("kdtrace bench on %s, %u cores; medians of %d runs; kdtrace %s, test %s: %s",
               all["cpu"].get<std::string>().c_str(), all["cores"].get<unsigned>(), a.runs, a.choice.name.c_str(),
               a.test.c_str(), all["accelerator"].dump().c_str());
+  if (!a.intersection_cost_given)
+    std::printf(", intersection cost %g from %zu triangles", kLargeSceneIntersectionCost, kLargeScene);
+  std::printf("\n");
   for (const std::string& name : a.scenes) {
     nlohmann::ordered_json scene = benchScene(loadBenchScene(name, a), a);
     printScene(scene);
@@ -407,8 +436,9 @@ void addBenchCommand(CLI::App& app) {
       ->check(CLI::IsMember({"moller-trumbore", "optimized"}))
       ->capture_default_str();
   addAcceleratorOptions(*command, a->accelerator);
-  setAction(command, [a] {
+  setAction(command, [a, command] {
     a->choice = finishChoice(a->accelerator);
+    a->intersection_cost_given = command->count("--intersection-cost") > 0;
     if (a->choice.isBruteForce()) throw std::invalid_argument("bench: --accel brute is not a k-d tree; use classic, fast or kd");
     run(*a);
   });

@@ -159,7 +159,22 @@ TEST_F(KdtraceCommand, BenchReportsEverySystemsFigures) {
   EXPECT_EQ(bench["accelerator"]["leaf_block_width"], 8);
   EXPECT_EQ(bench["accelerator"]["binned_above"], 1024);
   EXPECT_FLOAT_EQ(bench["accelerator"]["intersection_cost"].get<float>(), 1.0f);
+  EXPECT_FLOAT_EQ(scene["intersection_cost"].get<float>(), 1.0f);
   EXPECT_EQ(bench["test"], "moller-trumbore");
+}
+
+// From 2^19 triangles the bench's tree costs a block's test at half a step,
+// unless --intersection-cost says otherwise, for every scene.
+TEST_F(KdtraceCommand, BenchCostsBlocksAtHalfAStepOnLargeScenes) {
+  CommandResult large = run("bench --scenes teapot-1.6m --runs 1 --threads 1 --systems kdtrace --modes single "
+                            "--json bench.json");
+  ASSERT_EQ(large.exit_code, 0) << large.err;
+  EXPECT_FLOAT_EQ(json("bench.json")["scenes"][0]["intersection_cost"].get<float>(), 0.5f);
+  EXPECT_NE(large.out.find("intersection cost 0.5"), std::string::npos) << large.out;
+  CommandResult given = run("bench --scenes teapot --runs 1 --threads 1 --systems kdtrace --modes single "
+                            "--intersection-cost 0.75 --json bench.json");
+  ASSERT_EQ(given.exit_code, 0) << given.err;
+  EXPECT_FLOAT_EQ(json("bench.json")["scenes"][0]["intersection_cost"].get<float>(), 0.75f);
 }
 
 // --systems and --modes choose what is measured: one system's one kind of
