@@ -54,8 +54,9 @@ namespace {
 // TLB) seldom hold, where a leaf's blocks are read together; on the
 // course's teapot, whose tree fits the caches, half a step traced 8 %
 // slower, on the 100k teapot single rays 2 % faster and packets 2 to 5 %
-// slower, on the dragon and the 1.6 M teapot 4 to 9 % faster (and the
-// trees were built a quarter sooner).
+// slower, on the 208k teapot single rays 4 % faster and packets as fast,
+// on the 409k teapot, the dragon and the 1.6 M teapot 1 to 9 % faster (and
+// the trees were built a quarter sooner).
 AcceleratorArguments quickestTrace() {
   AcceleratorArguments a;
   a.accel = "fast";
@@ -68,7 +69,7 @@ AcceleratorArguments quickestTrace() {
   return a;
 }
 
-constexpr std::size_t kLargeScene = std::size_t(1) << 19;
+constexpr std::size_t kLargeScene = std::size_t(1) << 18;
 constexpr float kLargeSceneIntersectionCost = 0.5f;
 
 struct BenchArguments {

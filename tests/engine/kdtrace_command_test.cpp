@@ -163,7 +163,7 @@ TEST_F(KdtraceCommand, BenchReportsEverySystemsFigures) {
   EXPECT_EQ(bench["test"], "moller-trumbore");
 }
 
-// From 2^19 triangles the bench's tree costs a block's test at half a step,
+// From 2^18 triangles the bench's tree costs a block's test at half a step,
 // unless --intersection-cost says otherwise, for every scene.
 TEST_F(KdtraceCommand, BenchCostsBlocksAtHalfAStepOnLargeScenes) {
   CommandResult large = run("bench --scenes teapot-1.6m --runs 1 --threads 1 --systems kdtrace --modes single "
