@@ -47,16 +47,6 @@ namespace {
 // more leaves the dragon's tree too shallow.) Nodes of 1024 triangles or
 // more are split by binning: builds a quarter sooner on the large scenes
 // at the same traversal work (steps and tests per ray within 1 %).
-//
-// On large scenes, from kLargeScene triangles, the quickest trace costs a
-// block's test at half a step: its leaves are fuller and its tree has a
-// third fewer nodes. A step there waits on a node the caches (and the
-// TLB) seldom hold, where a leaf's blocks are read together; on the
-// course's teapot, whose tree fits the caches, half a step traced 8 %
-// slower, on the 100k teapot single rays 2 % faster and packets 2 to 5 %
-// slower, on the 208k teapot single rays 4 % faster and packets as fast,
-// on the 409k teapot, the dragon and the 1.6 M teapot 1 to 9 % faster (and
-// the trees were built a quarter sooner).
 AcceleratorArguments quickestTrace() {
   AcceleratorArguments a;
   a.accel = "fast";
@@ -69,6 +59,15 @@ AcceleratorArguments quickestTrace() {
   return a;
 }
 
+// On large scenes, from kLargeScene triangles, the quickest trace costs a
+// block's test at half a step: its leaves are fuller and its tree has a
+// third fewer nodes. A step there waits on a node the caches (and the
+// TLB) seldom hold, where a leaf's blocks are read together; on the
+// course's teapot, whose tree fits the caches, half a step traced 8 %
+// slower, on the 100k teapot single rays 2 % faster and packets 2 to 5 %
+// slower, on the 208k teapot single rays 4 % faster and packets as fast,
+// on the 409k teapot, the dragon and the 1.6 M teapot 1 to 9 % faster (and
+// the trees were built a quarter sooner).
 constexpr std::size_t kLargeScene = std::size_t(1) << 18;
 constexpr float kLargeSceneIntersectionCost = 0.5f;
 

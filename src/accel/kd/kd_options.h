@@ -76,7 +76,7 @@ struct KdTreeOptions {
   // (0: all cores). The tree is the same, node for node, whatever the
   // number.
   unsigned build_threads = 0;
-  unsigned buildThreadCount() const;
+  unsigned buildThreadCount() const;  // build_threads, or the cores for 0
 
   bool usesMailbox() const { return straddle != StraddlePolicy::node; }
 
