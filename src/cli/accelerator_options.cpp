@@ -24,7 +24,7 @@ void addAcceleratorOptions(CLI::App& command, AcceleratorArguments& a) {
       ->check(CLI::Range(1u, 1000u));
   command.add_option("--extra-depth", a.extra_depth, "levels beyond the automatic depth limit (fast: 4)")
       ->check(CLI::Range(0, 100));
-  command.add_option("--build-threads", a.build_threads, "threads building the SAH tree (default: all cores)")
+  command.add_option("--build-threads", a.build_threads, "threads building the SAH tree and its leaf blocks (default: all cores)")
       ->check(CLI::Range(1u, 256u));
   command.add_option("--traversal-cost", a.traversal_cost, "SAH cost of a traversal step (default 1)")
       ->check(CLI::PositiveNumber);

@@ -84,12 +84,17 @@ struct BenchArguments {
   AcceleratorArguments accelerator = quickestTrace();
   AcceleratorChoice choice;  // from accelerator, once parsed
   bool intersection_cost_given = false;  // --intersection-cost: for every scene
+  std::string versus;          // k-d tree options of a second tree to compare with the first
+  AcceleratorChoice versus_choice;  // from versus, once parsed
+  bool versus_cost_given = false;
 };
 
-// The engine's tree for a scene of this many triangles.
-KdTreeOptions treeOptions(const BenchArguments& a, std::size_t triangles) {
-  KdTreeOptions options = a.choice.kd;
-  if (!a.intersection_cost_given && triangles >= kLargeScene) options.intersection_cost = kLargeSceneIntersectionCost;
+// The engine's tree for a scene of this many triangles: the chosen one's,
+// or with versus, the second tree's.
+KdTreeOptions treeOptions(const BenchArguments& a, std::size_t triangles, bool versus = false) {
+  KdTreeOptions options = versus ? a.versus_choice.kd : a.choice.kd;
+  const bool cost_given = a.intersection_cost_given || (versus && a.versus_cost_given);
+  if (!cost_given && triangles >= kLargeScene) options.intersection_cost = kLargeSceneIntersectionCost;
   return options;
 }
 
@@ -160,10 +165,10 @@ void addMeasurement(const char* system, const char* mode, const std::vector<std:
 template <typename Test>
 void addEngineMeasurements(const KdAccelerator& engine, double build, const Camera& camera,
                            const CourseLighting& lighting, int size, int threads, const std::vector<std::string>& modes,
-                           std::vector<Measurement>& measurements) {
+                           std::vector<Measurement>& measurements, const char* system = "kdtrace") {
   using Queries = EngineQueries<KdAccelerator, Test>;
   const auto add = [&](const char* mode, auto make_worker) {
-    addMeasurement("kdtrace", mode, modes, threads, build, camera, lighting, size, make_worker, measurements);
+    addMeasurement(system, mode, modes, threads, build, camera, lighting, size, make_worker, measurements);
   };
   add("single", [&engine] { return SingleRayWorker<Queries>{Queries(engine)}; });
   add("packet4", [&engine] { return EnginePacketWorker<Lanes4, Test>(engine); });
@@ -204,12 +209,23 @@ void traceInTurns(int runs, std::vector<Measurement>& measurements) {
 #endif
 }
 
-nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments& a) {
-  const int size = scene.size;
+// The scene's camera and light: the course's, or framing the scene.
+struct SceneView {
+  Camera camera;
+  CourseLighting lighting;
+};
+
+SceneView viewOf(const BenchScene& scene) {
   Bounds3 box;
   for (const Vec3& p : scene.mesh.positions) box.extend(p);
-  const Camera camera = scene.course_camera ? Camera::course(size, size) : Camera::framing(box, size, size);
-  const CourseLighting lighting = scene.course_camera ? CourseLighting() : CourseLighting::relativeTo(camera, box);
+  const Camera camera =
+      scene.course_camera ? Camera::course(scene.size, scene.size) : Camera::framing(box, scene.size, scene.size);
+  return {camera, scene.course_camera ? CourseLighting() : CourseLighting::relativeTo(camera, box)};
+}
+
+nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments& a) {
+  const int size = scene.size;
+  const auto [camera, lighting] = viewOf(scene);
   const TriangleSoup soup(scene.mesh);
   std::cerr << "bench: " << scene.name << ", " << scene.mesh.triangles.size() << " triangles: building\n";
   // A tree per thread count, built with that many threads (the trees are
@@ -371,8 +387,49 @@ void scalingStudy(const BenchArguments& a) {
     throw std::runtime_error(a.scaling + ": cannot write the file");
 }
 
+// --versus: the bench's tree (A) against a second tree (B, the options
+// given applied on top of the first's), both traced with one thread, image
+// by image in turns; per mode the median of the runs' ratios B / A. Images
+// traced next to each other share the machine's speed of the moment, so
+// the ratios spread far less than separate runs do (two identical trees
+// come out within 1 % of each other here, separate runs within 10 %).
+void versusStudy(const BenchArguments& a) {
+  std::printf("kdtrace bench --versus \"%s\" on %s; medians of %d ratios, one thread\n", a.versus.c_str(),
+              cpuName().c_str(), a.runs);
+  std::printf("  %-26s %-8s %10s %10s %8s %15s %15s\n", "scene", "rays", "A ms", "B ms", "B / A", "hits A / B",
+              "occluded A / B");
+  for (const std::string& name : a.scenes) {
+    const BenchScene scene = loadBenchScene(name, a);
+    const auto [camera, lighting] = viewOf(scene);
+    const TriangleSoup soup(scene.mesh);
+    std::cerr << "bench: " << scene.name << ", " << scene.mesh.triangles.size() << " triangles: building\n";
+    const KdAccelerator first(soup, buildKdTree(soup, treeOptions(a, soup.size())));
+    const KdAccelerator second(soup, buildKdTree(soup, treeOptions(a, soup.size(), true)));
+    std::vector<Measurement> measurements;
+    withEngineTest(a.test, [&](auto test) {
+      for (const auto& [engine, system] : {std::pair{&first, "A"}, std::pair{&second, "B"}})
+        addEngineMeasurements<decltype(test)>(*engine, 0, camera, lighting, scene.size, 1, a.modes, measurements,
+                                              system);
+    });
+    traceInTurns(a.runs, measurements);
+    const std::size_t modes = measurements.size() / 2;
+    for (std::size_t k = 0; k < modes; ++k) {
+      const Measurement &m_a = measurements[k], &m_b = measurements[modes + k];
+      std::vector<double> ratios;
+      for (std::size_t run = 0; run < m_a.times.size(); ++run) ratios.push_back(m_b.times[run] / m_a.times[run]);
+      const auto pair = [](std::uint64_t x, std::uint64_t y) { return std::to_string(x) + " / " + std::to_string(y); };
+      std::printf("  %-26s %-8s %10.2f %10.2f %8.3f %15s %15s\n",
+                  (scene.name + " (" + std::to_string(soup.size()) + ")").c_str(), m_a.mode.c_str(),
+                  median(m_a.times) * 1000, median(m_b.times) * 1000, median(ratios),
+                  pair(m_a.counts.hits, m_b.counts.hits).c_str(), pair(m_a.counts.occluded, m_b.counts.occluded).c_str());
+    }
+    std::fflush(stdout);
+  }
+}
+
 void run(const BenchArguments& a) {
   if (!a.scaling.empty()) return scalingStudy(a);
+  if (!a.versus.empty()) return versusStudy(a);
 #ifndef KDTRACE_HAVE_EMBREE
   if (!contains(a.systems, "kdtrace"))
     throw std::invalid_argument("bench: --systems embree, but kdtrace was built without Embree (scripts/bench installs it)");
@@ -406,6 +463,21 @@ void run(const BenchArguments& a) {
   if (!a.json.empty()) writeFileAtomically(a.json, all.dump(2) + "\n");
 }
 
+// The second tree of --versus: the first's arguments with the options
+// given in the string applied on top.
+void parseVersus(BenchArguments& a) {
+  AcceleratorArguments second = a.accelerator;
+  CLI::App parser("--versus");
+  addAcceleratorOptions(parser, second);
+  try {
+    parser.parse(a.versus, false);
+  } catch (const CLI::ParseError& e) {
+    throw std::invalid_argument("bench: --versus \"" + a.versus + "\": " + e.what());
+  }
+  a.versus_choice = finishChoice(second);
+  a.versus_cost_given = parser.count("--intersection-cost") > 0;
+}
+
 }  // namespace
 
 void addBenchCommand(CLI::App& app) {
@@ -430,6 +502,9 @@ void addBenchCommand(CLI::App& app) {
   command->add_option("--json", a->json, "also write the results as JSON");
   command->add_option("--scaling", a->scaling,
                       "instead: the scaling study (teapots of 1,000 to 1.6 million triangles) as CSV");
+  command->add_option("--versus", a->versus,
+                      "instead: compare the bench's tree with one of these k-d tree options applied on top (one "
+                      "string, e.g. \"--intersection-cost 0.5\"), image by image in turns, one thread");
   command->add_option("--test", a->test,
                       "the engine's ray/triangle test: moller-trumbore (the one the leaf blocks use) or optimized "
                       "(the course's)")
@@ -439,6 +514,7 @@ void addBenchCommand(CLI::App& app) {
   setAction(command, [a, command] {
     a->choice = finishChoice(a->accelerator);
     a->intersection_cost_given = command->count("--intersection-cost") > 0;
+    if (!a->versus.empty()) parseVersus(*a);
     if (a->choice.isBruteForce()) throw std::invalid_argument("bench: --accel brute is not a k-d tree; use classic, fast or kd");
     run(*a);
   });

@@ -177,6 +177,24 @@ TEST_F(KdtraceCommand, BenchCostsBlocksAtHalfAStepOnLargeScenes) {
   EXPECT_FLOAT_EQ(json("bench.json")["scenes"][0]["intersection_cost"].get<float>(), 0.75f);
 }
 
+// --versus traces the bench's tree and a second one in turns and reports
+// each mode's median ratio; both trees give the same answers. Options it
+// cannot parse are an error naming them.
+TEST_F(KdtraceCommand, BenchComparesTwoTreesImageByImage) {
+  CommandResult result = run("bench --scenes teapot --runs 2 --modes single packet8 --versus \"--intersection-cost 2\"");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_NE(result.out.find("--versus \"--intersection-cost 2\""), std::string::npos) << result.out;
+  const std::size_t rows = result.out.find("teapot (6320)");
+  ASSERT_NE(rows, std::string::npos) << result.out;
+  for (const char* mode : {" single ", " packet8 "})
+    EXPECT_NE(result.out.find(mode, rows), std::string::npos) << mode << "\n" << result.out;
+  EXPECT_EQ(result.out.find(" packet4 "), std::string::npos) << result.out;
+  EXPECT_NE(result.out.find("17367 / 17367"), std::string::npos) << result.out;
+  CommandResult bad = run("bench --scenes teapot --runs 1 --versus \"--leaf-blocks 5\"");
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.err.find("--versus \"--leaf-blocks 5\""), std::string::npos) << bad.err;
+}
+
 // --systems and --modes choose what is measured: one system's one kind of
 // rays alone, as callgrind should count them.
 TEST_F(KdtraceCommand, BenchMeasuresTheSystemsAndModesNamed) {
