@@ -514,6 +514,8 @@ void addBenchCommand(CLI::App& app) {
   setAction(command, [a, command] {
     a->choice = finishChoice(a->accelerator);
     a->intersection_cost_given = command->count("--intersection-cost") > 0;
+    if (!a->versus.empty() && !a->scaling.empty())
+      throw std::invalid_argument("bench: --scaling and --versus are two studies; give one");
     if (!a->versus.empty()) parseVersus(*a);
     if (a->choice.isBruteForce()) throw std::invalid_argument("bench: --accel brute is not a k-d tree; use classic, fast or kd");
     run(*a);

@@ -193,6 +193,9 @@ TEST_F(KdtraceCommand, BenchComparesTwoTreesImageByImage) {
   CommandResult bad = run("bench --scenes teapot --runs 1 --versus \"--leaf-blocks 5\"");
   EXPECT_NE(bad.exit_code, 0);
   EXPECT_NE(bad.err.find("--versus \"--leaf-blocks 5\""), std::string::npos) << bad.err;
+  CommandResult both = run("bench --versus \"--intersection-cost 2\" --scaling s.csv");
+  EXPECT_NE(both.exit_code, 0);
+  EXPECT_NE(both.err.find("--scaling and --versus"), std::string::npos) << both.err;
 }
 
 // --systems and --modes choose what is measured: one system's one kind of
