@@ -5,8 +5,10 @@ namespace kdtrace {
 void addAcceleratorOptions(CLI::App& command, AcceleratorArguments& a) {
   command.add_option("--accel", a.accel,
                      "brute (every triangle), classic (the assignment's tree), fast (the fewest tests "
-                     "measured, at most 3 per hit) or kd (the assignment's tree refined by the options below)")
-      ->check(CLI::IsMember({"brute", "classic", "fast", "kd"}))
+                     "measured, at most 3 per hit), quickest (the quickest trace measured, the bench's tree; "
+                     "with --test moller-trumbore, its leaf blocks' test) or kd (the assignment's tree refined by "
+                     "the options below)")
+      ->check(CLI::IsMember({"brute", "classic", "fast", "quickest", "kd"}))
       ->capture_default_str();
   command.add_option("--split", a.split, "k-d tree split: middle (of the longest axis) or sah")
       ->check(CLI::IsMember({"middle", "sah"}));
@@ -38,19 +40,21 @@ void addAcceleratorOptions(CLI::App& command, AcceleratorArguments& a) {
       ->check(CLI::Range(0.5f, 10.0f));
   command.add_option("--leaf-blocks", a.leaf_block_width,
                      "leaves as blocks of 4 or 8 triangles, tested at once (SSE, AVX) with --test moller-trumbore; "
-                     "0: none (the presets'; the bench's tree: 8)")
+                     "0: none (classic's and fast's; quickest: 8)")
       ->check(CLI::IsMember({0, 4, 8}));
   command.add_option("--binned-above", a.binned_above,
                      "SAH nodes of at least this many triangles split at the boundaries of bins (one for every two triangles, "
                      "at most 1024 per axis), "
-                     "not at every event: a quicker build (0: never, the presets'; the bench's tree: 1024)")
+                     "not at every event: a quicker build (0: never, classic's and fast's; quickest: 1024)")
       ->check(CLI::Range(0, 1 << 30));
 }
 
-AcceleratorChoice finishChoice(const AcceleratorArguments& a) {
+AcceleratorChoice finishChoice(const AcceleratorArguments& a, std::size_t triangles) {
   AcceleratorChoice choice;
   choice.name = a.accel;
-  choice.kd = a.accel == "fast" ? fastOptions() : classicOptions();
+  choice.kd = a.accel == "fast"       ? fastOptions()
+              : a.accel == "quickest" ? quickestOptions(triangles)
+                                      : classicOptions();
   KdTreeOptions& kd = choice.kd;
   if (!a.split.empty()) kd.split = a.split == "sah" ? SplitMethod::sah : SplitMethod::middle;
   if (!a.straddle.empty())

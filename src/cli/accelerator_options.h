@@ -1,5 +1,5 @@
 #pragma once
-// The command line's choice of accelerator: --accel brute|classic|fast|kd
+// The command line's choice of accelerator: --accel brute|classic|fast|quickest|kd
 // and the k-d tree's options, which refine the preset.
 
 #include "accel/accelerator.h"
@@ -21,7 +21,8 @@ struct AcceleratorArguments {
 
 void addAcceleratorOptions(CLI::App& command, AcceleratorArguments& arguments);
 
-// The preset named by --accel with the explicitly given options applied.
-AcceleratorChoice finishChoice(const AcceleratorArguments& arguments);
+// The preset named by --accel, for a scene of this many triangles (which
+// quickest's costs depend on), with the explicitly given options applied.
+AcceleratorChoice finishChoice(const AcceleratorArguments& arguments, std::size_t triangles = 0);
 
 }  // namespace kdtrace

@@ -36,40 +36,13 @@
 namespace kdtrace {
 namespace {
 
-// fast without its refinement beyond the greedy SAH, with a larger bonus
-// for cutting off empty space, leaves as blocks of eight, and a test of a
-// block costed as one traversal step: far more tests than fast's on the
-// course scene, but the quickest trace measured (fast's deeper tree costs
-// some 15 to 30 % more trace time; blocks of four save another 20 %, of
-// eight 10 % more; with a block costed at one step rather than fast's 20
-// the trees are half the size and trace 10 to 15 % faster on the large
-// scenes), and a smaller tree, built sooner. (An empty bonus of 0.4 or
-// more leaves the dragon's tree too shallow.) Nodes of 1024 triangles or
-// more are split by binning: builds a quarter sooner on the large scenes
-// at the same traversal work (steps and tests per ray within 1 %).
-AcceleratorArguments quickestTrace() {
+// The bench's engine tree unless the options say otherwise: the quickest
+// trace measured (quickestOptions), for each scene its own.
+AcceleratorArguments quickestTree() {
   AcceleratorArguments a;
-  a.accel = "fast";
-  a.termination_factor = 1;
-  a.extra_depth = 0;
-  a.empty_bonus = 0.3f;
-  a.leaf_block_width = 8;
-  a.intersection_cost = 1;
-  a.binned_above = 1024;
+  a.accel = "quickest";
   return a;
 }
-
-// On large scenes, from kLargeScene triangles, the quickest trace costs a
-// block's test at half a step: its leaves are fuller and its tree has a
-// third fewer nodes. A step there waits on a node the caches (and the
-// TLB) seldom hold, where a leaf's blocks are read together; on the
-// course's teapot, whose tree fits the caches, half a step traced 8 %
-// slower, on the 100k teapot single rays 2 % faster and packets 2 to 5 %
-// slower, on the 208k teapot single rays 4 % faster and packets as fast,
-// on the 409k teapot, the dragon and the 1.6 M teapot 1 to 9 % faster (and
-// the trees were built a quarter sooner).
-constexpr std::size_t kLargeScene = std::size_t(1) << 18;
-constexpr float kLargeSceneIntersectionCost = 0.5f;
 
 struct BenchArguments {
   std::vector<std::string> scenes = {"teapot", "teapot-100k", "teapot-1.6m", "dragon"};
@@ -81,21 +54,16 @@ struct BenchArguments {
   std::string json;
   std::string scaling;  // CSV of the scaling study instead of the scenes
   std::string test = "moller-trumbore";  // the engine's: moller-trumbore or optimized
-  AcceleratorArguments accelerator = quickestTrace();
-  AcceleratorChoice choice;  // from accelerator, once parsed
-  bool intersection_cost_given = false;  // --intersection-cost: for every scene
-  std::string versus;          // k-d tree options of a second tree to compare with the first
-  AcceleratorChoice versus_choice;  // from versus, once parsed
-  bool versus_cost_given = false;
+  AcceleratorArguments accelerator = quickestTree();
+  AcceleratorChoice choice;  // from accelerator, once parsed (for a scene of no triangles)
+  std::string versus;        // k-d tree options of a second tree to compare with the first
+  AcceleratorArguments versus_accelerator;  // accelerator with versus applied, once parsed
 };
 
 // The engine's tree for a scene of this many triangles: the chosen one's,
 // or with versus, the second tree's.
 KdTreeOptions treeOptions(const BenchArguments& a, std::size_t triangles, bool versus = false) {
-  KdTreeOptions options = versus ? a.versus_choice.kd : a.choice.kd;
-  const bool cost_given = a.intersection_cost_given || (versus && a.versus_cost_given);
-  if (!cost_given && triangles >= kLargeScene) options.intersection_cost = kLargeSceneIntersectionCost;
-  return options;
+  return finishChoice(versus ? a.versus_accelerator : a.accelerator, triangles).kd;
 }
 
 struct BenchScene {
@@ -440,8 +408,10 @@ void run(const BenchArguments& a) {
   all["runs"] = a.runs;
   all["accelerator"] = configuration(a.choice);
   all["test"] = a.test;
-  if (!a.intersection_cost_given)
-    all["large_scenes"] = {{"from_triangles", kLargeScene}, {"intersection_cost", kLargeSceneIntersectionCost}};
+  const bool sized = a.choice.name == "quickest" && a.accelerator.intersection_cost < 0;
+  if (sized)
+    all["large_scenes"] = {{"from_triangles", kQuickestLargeScene},
+                           {"intersection_cost", quickestOptions(kQuickestLargeScene).intersection_cost}};
 #ifdef KDTRACE_HAVE_EMBREE
   all["embree"] = RTC_VERSION_STRING;
 #else
@@ -451,8 +421,9 @@ void run(const BenchArguments& a) {
   std::printf("kdtrace bench on %s, %u cores; medians of %d runs; kdtrace %s, test %s: %s",
               all["cpu"].get<std::string>().c_str(), all["cores"].get<unsigned>(), a.runs, a.choice.name.c_str(),
               a.test.c_str(), all["accelerator"].dump().c_str());
-  if (!a.intersection_cost_given)
-    std::printf(", intersection cost %g from %zu triangles", kLargeSceneIntersectionCost, kLargeScene);
+  if (sized)
+    std::printf(", intersection cost %g from %zu triangles", quickestOptions(kQuickestLargeScene).intersection_cost,
+                kQuickestLargeScene);
   std::printf("\n");
   for (const std::string& name : a.scenes) {
     nlohmann::ordered_json scene = benchScene(loadBenchScene(name, a), a);
@@ -466,16 +437,14 @@ void run(const BenchArguments& a) {
 // The second tree of --versus: the first's arguments with the options
 // given in the string applied on top.
 void parseVersus(BenchArguments& a) {
-  AcceleratorArguments second = a.accelerator;
+  a.versus_accelerator = a.accelerator;
   CLI::App parser("--versus");
-  addAcceleratorOptions(parser, second);
+  addAcceleratorOptions(parser, a.versus_accelerator);
   try {
     parser.parse(a.versus, false);
   } catch (const CLI::ParseError& e) {
     throw std::invalid_argument("bench: --versus \"" + a.versus + "\": " + e.what());
   }
-  a.versus_choice = finishChoice(second);
-  a.versus_cost_given = parser.count("--intersection-cost") > 0;
 }
 
 }  // namespace
@@ -484,8 +453,9 @@ void addBenchCommand(CLI::App& app) {
   auto a = std::make_shared<BenchArguments>();
   CLI::App* command = app.add_subcommand(
       "bench",
-      "Trace the same images through a kdtrace tree (default: fast with --termination-factor 1 --extra-depth 0 "
-      "--empty-bonus 0.3 --leaf-blocks 8 --intersection-cost 1 --binned-above 1024, the quickest trace measured) and through Embree, and compare");
+      "Trace the same images through a kdtrace tree (default: quickest, the quickest trace measured: fast with "
+      "--termination-factor 1 --extra-depth 0 --empty-bonus 0.3 --leaf-blocks 8 --intersection-cost 1 (0.5 from "
+      "262,144 triangles) --binned-above 1024) and through Embree, and compare");
   command->add_option("--scenes", a->scenes, "teapot, teapot-100k, teapot-1.6m, dragon, or OBJ/PLY files")
       ->capture_default_str();
   command->add_option("--systems", a->systems, "the systems to measure: kdtrace, embree")
@@ -511,13 +481,12 @@ void addBenchCommand(CLI::App& app) {
       ->check(CLI::IsMember({"moller-trumbore", "optimized"}))
       ->capture_default_str();
   addAcceleratorOptions(*command, a->accelerator);
-  setAction(command, [a, command] {
+  setAction(command, [a] {
     a->choice = finishChoice(a->accelerator);
-    a->intersection_cost_given = command->count("--intersection-cost") > 0;
     if (!a->versus.empty() && !a->scaling.empty())
       throw std::invalid_argument("bench: --scaling and --versus are two studies; give one");
     if (!a->versus.empty()) parseVersus(*a);
-    if (a->choice.isBruteForce()) throw std::invalid_argument("bench: --accel brute is not a k-d tree; use classic, fast or kd");
+    if (a->choice.isBruteForce()) throw std::invalid_argument("bench: --accel brute is not a k-d tree; use classic, fast, quickest or kd");
     run(*a);
   });
 }

@@ -79,7 +79,7 @@ RenderReport reportOf(const RenderArguments& a, const Stage& stage) {
   report.height = a.height;
   report.camera = stage.camera_kind;
   report.test = a.test;
-  report.accelerator = finishChoice(a.accelerator);
+  report.accelerator = finishChoice(a.accelerator, stage.mesh.triangles.size());
   report.repeats = a.repeats;
   report.threads = a.threads;
   return report;

@@ -1,5 +1,6 @@
 // The kdtrace command as a user runs it.
 
+#include "accel/kd/kd_options.h"
 #include "support/run_command.h"
 
 #include <gtest/gtest.h>
@@ -149,10 +150,10 @@ TEST_F(KdtraceCommand, BenchReportsEverySystemsFigures) {
   }
   EXPECT_EQ(engine_rows, 6);  // single rays, 4- and 8-wide packets, 1 and 2 threads
   EXPECT_NE(result.out.find("teapot: 6320 triangles"), std::string::npos) << result.out;
-  // By default fast without its refinement beyond the greedy SAH, with a
-  // larger empty bonus and leaf blocks of eight, a block's test costed as
-  // a step, tested by Möller-Trumbore.
-  EXPECT_EQ(bench["accelerator"]["name"], "fast");
+  // By default the quickest tree: fast without its refinement beyond the
+  // greedy SAH, with a larger empty bonus and leaf blocks of eight, a
+  // block's test costed as a step, tested by Möller-Trumbore.
+  EXPECT_EQ(bench["accelerator"]["name"], "quickest");
   EXPECT_FLOAT_EQ(bench["accelerator"]["termination_factor"].get<float>(), 1.0f);
   EXPECT_EQ(bench["accelerator"]["extra_depth"], 0);
   EXPECT_FLOAT_EQ(bench["accelerator"]["empty_bonus"].get<float>(), 0.3f);
@@ -161,6 +162,23 @@ TEST_F(KdtraceCommand, BenchReportsEverySystemsFigures) {
   EXPECT_FLOAT_EQ(bench["accelerator"]["intersection_cost"].get<float>(), 1.0f);
   EXPECT_FLOAT_EQ(scene["intersection_cost"].get<float>(), 1.0f);
   EXPECT_EQ(bench["test"], "moller-trumbore");
+}
+
+// The quickest tree is a preset of render's too, its costs the scene's.
+TEST_F(KdtraceCommand, RendersWithTheQuickestTree) {
+  CommandResult small = run("render --accel quickest --test moller-trumbore --stats-json s.json");
+  ASSERT_EQ(small.exit_code, 0) << small.err;
+  const nlohmann::json a = json("s.json")["accelerator"];
+  EXPECT_EQ(a["name"], "quickest");
+  EXPECT_EQ(a["leaf_block_width"], 8);
+  EXPECT_EQ(a["binned_above"], 1024);
+  EXPECT_FLOAT_EQ(a["intersection_cost"].get<float>(), 1.0f);
+  EXPECT_EQ(json("s.json")["hits"], 17367);
+  CommandResult large = run("render --accel quickest --test moller-trumbore --tess 70 --width 32 --height 32 "
+                            "--stats-json l.json");
+  ASSERT_EQ(large.exit_code, 0) << large.err;
+  EXPECT_GE(json("l.json")["triangles"].get<std::size_t>(), kQuickestLargeScene);
+  EXPECT_FLOAT_EQ(json("l.json")["accelerator"]["intersection_cost"].get<float>(), 0.5f);
 }
 
 // From 2^18 triangles the bench's tree costs a block's test at half a step,

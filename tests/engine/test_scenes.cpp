@@ -29,16 +29,14 @@ std::vector<KdTreeOptions> allKdVariants() {
     options.bounds = bounds;
     variants.push_back(options);
   }
-  // Leaves as blocks of eight under the bench's quickest tree, of four
+  // Leaves as blocks of eight under the bench's quickest tree (unbinned,
+  // and as it is for large scenes: a block's test at half a step), of four
   // under the assignment's tree searched in order (with its inner lists),
   // of eight under the assignment's tree as it is (recursive).
-  KdTreeOptions quickest = fastOptions();
-  quickest.termination_factor = 1;
-  quickest.extra_depth = 0;
-  quickest.empty_bonus = 0.3f;
-  quickest.leaf_block_width = 8;
-  quickest.intersection_cost = 1;  // leaves of several blocks
+  KdTreeOptions quickest = quickestOptions(0);
+  quickest.binned_above = 0;
   variants.push_back(quickest);
+  variants.push_back(quickestOptions(kQuickestLargeScene));
   KdTreeOptions classic = classicOptions();
   classic.traversal = Traversal::ordered;
   classic.leaf_block_width = 4;

@@ -25,6 +25,33 @@ KdTreeOptions fastOptions() {
   return options;
 }
 
+// Fast's deeper tree costs some 15 to 30 % more trace time; blocks of four
+// save another 20 %, of eight 10 % more; with a block costed at one step
+// rather than fast's 20 the trees are half the size and trace 10 to 15 %
+// faster on the large scenes, and are built sooner. (An empty bonus of 0.4
+// or more leaves the dragon's tree too shallow.) Binning the nodes of 1024
+// triangles or more builds a quarter sooner on the large scenes at the same
+// traversal work (steps and tests per ray within 1 %).
+//
+// On large scenes a block's test is costed at half a step: the leaves are
+// fuller and the tree has half the nodes. A step there waits on a node the
+// caches (and the TLB) seldom hold, where a leaf's blocks are read
+// together; on the course's teapot, whose tree fits the caches, half a step
+// traced 8 % slower, on the 100k teapot single rays 2 % faster and packets
+// 2 to 5 % slower, on the 208k teapot single rays 4 % faster and packets as
+// fast, on the 409k teapot, the dragon and the 1.6 M teapot 1 to 9 % faster
+// (and the trees were built a quarter sooner).
+KdTreeOptions quickestOptions(std::size_t triangles) {
+  KdTreeOptions options = fastOptions();
+  options.termination_factor = 1;
+  options.extra_depth = 0;
+  options.empty_bonus = 0.3f;
+  options.leaf_block_width = 8;
+  options.intersection_cost = triangles >= kQuickestLargeScene ? 0.5f : 1;
+  options.binned_above = 1024;
+  return options;
+}
+
 unsigned KdTreeOptions::buildThreadCount() const {
   return build_threads > 0 ? build_threads : std::max(1u, std::thread::hardware_concurrency());
 }

@@ -105,6 +105,16 @@ KdTreeOptions classicOptions();
 // quickest tree's.
 KdTreeOptions fastOptions();
 
+// Scenes of at least this many triangles are large to quickestOptions.
+constexpr std::size_t kQuickestLargeScene = std::size_t(1) << 18;
+// The quickest trace measured, for a scene of this many triangles (the
+// benchmark's tree), traced with Möller-Trumbore's test, whose test the
+// leaf blocks are: fast without its refinement beyond the greedy SAH,
+// with a larger bonus for cutting off empty space, leaves as blocks of
+// eight, a block's test costed as one step (half a step on large scenes),
+// and nodes of 1024 triangles or more binned.
+KdTreeOptions quickestOptions(std::size_t triangles);
+
 std::string toString(SplitMethod);
 std::string toString(StraddlePolicy);
 std::string toString(ChildBounds);
