@@ -217,10 +217,11 @@ nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments&
 #endif
   const bool with_engine = contains(a.systems, "kdtrace");
   [[maybe_unused]] const bool with_embree = contains(a.systems, "embree");  // used only with Embree
+  const KdTreeOptions engine_options = treeOptions(a, soup.size());
   for (std::size_t i = 0; i < counts; ++i) {
     for (int run = 0; run < a.runs; ++run) {
       if (with_engine) {
-        KdTreeOptions options = treeOptions(a, soup.size());
+        KdTreeOptions options = engine_options;
         options.build_threads = static_cast<unsigned>(a.threads[i]);
         engines[i] = std::make_unique<KdAccelerator>(soup, buildKdTree(soup, options));
         engine_builds[i].push_back(engines[i]->tree().build_seconds);
@@ -253,7 +254,7 @@ nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments&
   result["camera"] = scene.course_camera ? "course" : "auto";
   if (with_engine) {
     result["tree_bytes_per_triangle"] = double(engines.front()->tree().bytes()) / double(soup.size());
-    result["intersection_cost"] = treeOptions(a, soup.size()).intersection_cost;
+    result["intersection_cost"] = engine_options.intersection_cost;
   }
   for (const Measurement& m : measurements) {
     const double seconds = median(m.times);
@@ -408,23 +409,17 @@ void run(const BenchArguments& a) {
   all["runs"] = a.runs;
   all["accelerator"] = configuration(a.choice);
   all["test"] = a.test;
-  const bool sized = a.choice.name == "quickest" && a.accelerator.intersection_cost < 0;
-  if (sized)
-    all["large_scenes"] = {{"from_triangles", kQuickestLargeScene},
-                           {"intersection_cost", quickestOptions(kQuickestLargeScene).intersection_cost}};
 #ifdef KDTRACE_HAVE_EMBREE
   all["embree"] = RTC_VERSION_STRING;
 #else
   all["embree"] = nullptr;
   std::cerr << "bench: built without Embree (install libembree-dev and rebuild): the engine alone\n";
 #endif
-  std::printf("kdtrace bench on %s, %u cores; medians of %d runs; kdtrace %s, test %s: %s",
+  // The configuration of a scene of no triangles: a preset whose costs
+  // depend on the scene's size gives each scene's cost in its heading.
+  std::printf("kdtrace bench on %s, %u cores; medians of %d runs; kdtrace %s, test %s: %s\n",
               all["cpu"].get<std::string>().c_str(), all["cores"].get<unsigned>(), a.runs, a.choice.name.c_str(),
               a.test.c_str(), all["accelerator"].dump().c_str());
-  if (sized)
-    std::printf(", intersection cost %g from %zu triangles", quickestOptions(kQuickestLargeScene).intersection_cost,
-                kQuickestLargeScene);
-  std::printf("\n");
   for (const std::string& name : a.scenes) {
     nlohmann::ordered_json scene = benchScene(loadBenchScene(name, a), a);
     printScene(scene);
@@ -453,9 +448,8 @@ void addBenchCommand(CLI::App& app) {
   auto a = std::make_shared<BenchArguments>();
   CLI::App* command = app.add_subcommand(
       "bench",
-      "Trace the same images through a kdtrace tree (default: quickest, the quickest trace measured: fast with "
-      "--termination-factor 1 --extra-depth 0 --empty-bonus 0.3 --leaf-blocks 8 --intersection-cost 1 (0.5 from "
-      "262,144 triangles) --binned-above 1024) and through Embree, and compare");
+      "Trace the same images through a kdtrace tree (default: --accel quickest, the quickest trace measured) and "
+      "through Embree, and compare");
   command->add_option("--scenes", a->scenes, "teapot, teapot-100k, teapot-1.6m, dragon, or OBJ/PLY files")
       ->capture_default_str();
   command->add_option("--systems", a->systems, "the systems to measure: kdtrace, embree")
