@@ -47,6 +47,10 @@ void addAcceleratorOptions(CLI::App& command, AcceleratorArguments& a) {
                      "at most 1024 per axis), "
                      "not at every event: a quicker build (0: never, classic's and fast's; quickest: 1024)")
       ->check(CLI::Range(0, 1 << 30));
+  command.add_option("--leaf-clusters", a.leaf_cluster_size,
+                     "subtrees of at most this many leaves with triangles searched by their leaves' boxes (SIMD slab "
+                     "tests), not by their splits; ordered traversal of cells only (0: none, classic's and fast's)")
+      ->check(CLI::Range(0, 32));
 }
 
 AcceleratorChoice finishChoice(const AcceleratorArguments& a, std::size_t triangles) {
@@ -73,6 +77,7 @@ AcceleratorChoice finishChoice(const AcceleratorArguments& a, std::size_t triang
   if (a.termination_factor > 0) kd.termination_factor = a.termination_factor;
   if (a.leaf_block_width >= 0) kd.leaf_block_width = static_cast<unsigned>(a.leaf_block_width);
   if (a.binned_above >= 0) kd.binned_above = static_cast<unsigned>(a.binned_above);
+  if (a.leaf_cluster_size >= 0) kd.leaf_cluster_size = static_cast<unsigned>(a.leaf_cluster_size);
   return choice;
 }
 

@@ -17,6 +17,7 @@ struct AcceleratorArguments {
   float traversal_cost = -1, intersection_cost = -1, empty_bonus = -1, termination_factor = -1;
   int leaf_block_width = -1;  // -1: the preset's
   int binned_above = -1;      // -1: the preset's
+  int leaf_cluster_size = -1; // -1: the preset's
 };
 
 void addAcceleratorOptions(CLI::App& command, AcceleratorArguments& arguments);

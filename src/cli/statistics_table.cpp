@@ -42,6 +42,7 @@ nlohmann::ordered_json configuration(const AcceleratorChoice& choice) {
   c["termination_factor"] = decimal(kd.termination_factor);
   c["leaf_block_width"] = kd.leaf_block_width;
   c["binned_above"] = kd.binned_above;
+  c["leaf_cluster_size"] = kd.leaf_cluster_size;
   c["build_threads"] = kd.build_threads;
   return c;
 }

@@ -13,6 +13,7 @@
 
 #include "accel/kd/kd_tree.h"
 #include "accel/kd/leaf_block_test.h"
+#include "accel/kd/leaf_cluster.h"
 #include "accel/query_context.h"
 #include "accel/triangle_soup.h"
 #include "geometry/moller_trumbore_test.h"
@@ -217,9 +218,14 @@ private:
         }
       }
       if (reached_leaf) {
-        context.counter.leaf();
-        const TriangleRun run = nodes[current.node].leafTriangles();
-        if (run.count > 0 && testLeaf<Test, AnyHit>(run, search, nearest, context)) return;
+        const KdNode& leaf = nodes[current.node];
+        if (!Tight && leaf.isCluster()) {
+          if (visitCluster<Test, AnyHit>(leaf.cluster(), axis_ray, search, nearest, context)) return;
+        } else {
+          context.counter.leaf();
+          const TriangleRun run = leaf.leafTriangles();
+          if (run.count > 0 && testLeaf<Test, AnyHit>(run, search, nearest, context)) return;
+        }
       }
       // The next waiting node that can still hold a nearer hit. Nodes on
       // the stack mostly come front to back, but not always (a ray in a
@@ -230,6 +236,37 @@ private:
         current = stack[--stack_size];
       } while (current.t_enter > search.t_max * kSlabSlack);
     }
+  }
+
+  // A leaf cluster: its leaves whose boxes the ray meets, nearest first,
+  // until the next begins beyond the nearest hit so far (a hit found in one
+  // leaf can lie beyond a later one's entry, so each is checked). Each
+  // block of eight boxes tested counts as a step. True when an any-hit
+  // query is answered.
+  template <typename Test, bool AnyHit, bool Counting>
+  bool visitCluster(LeafClusterRun cluster, const AxisRay& axis_ray, Search<Test>& search, Hit& nearest,
+                    QueryContext<Counting>& context) const {
+    constexpr std::uint32_t kWidth = LeafBoxBlock::kWidth;
+    const ClusterRay ray(axis_ray.origin, axis_ray.inverse_direction);
+    const LeafBoxBlock* const blocks = tree_.cluster_blocks.data() + cluster.first_block;
+    const Lanes8 t_max = Lanes8::broadcast(search.t_max * kClusterSlack);
+    alignas(32) float t_enter[32];
+    std::uint32_t met = 0;
+    for (std::uint32_t b = 0; b * kWidth < cluster.leaves; ++b) {
+      context.counter.step();
+      Lanes8 t;
+      met |= static_cast<std::uint32_t>(blocks[b].intersect(ray, t_max, t)) << (kWidth * b);
+      t.store(t_enter + kWidth * b);
+    }
+    if (cluster.leaves < 32) met &= (1u << cluster.leaves) - 1;
+    while (met != 0) {
+      const std::uint32_t k = firstEntered(met, t_enter);
+      if (t_enter[k] > search.t_max * kClusterSlack) return false;
+      met &= ~(1u << k);
+      context.counter.leaf();
+      if (testLeaf<Test, AnyHit>(blocks[k / kWidth].runs[k % kWidth], search, nearest, context)) return true;
+    }
+    return false;
   }
 
   // Cells: the split plane cuts the ray's interval. Returns how many

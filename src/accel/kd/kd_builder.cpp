@@ -8,13 +8,31 @@
 
 namespace kdtrace {
 
-KdTree buildKdTree(const TriangleSoup& soup, const KdTreeOptions& options) {
+namespace {
+
+void checkLeafOptions(const KdTreeOptions& options) {
   if (options.leaf_block_width != 0 && options.leaf_block_width != 4 && options.leaf_block_width != 8)
     throw std::invalid_argument("leaf blocks hold 4 or 8 triangles, not " + std::to_string(options.leaf_block_width));
+  if (options.leaf_cluster_size > 32)
+    throw std::invalid_argument("leaf clusters hold at most 32 leaves, not " +
+                                std::to_string(options.leaf_cluster_size));
+  const bool cells_in_order = options.traversal == Traversal::ordered && options.bounds == ChildBounds::cell &&
+                              options.straddle != StraddlePolicy::node;
+  if (options.leaf_cluster_size > 0 && !cells_in_order)
+    throw std::invalid_argument(
+        "leaf clusters need the ordered traversal of cells with straddlers in the children "
+        "(traversal=ordered, bounds=cell, straddle=both or clip)");
+}
+
+}  // namespace
+
+KdTree buildKdTree(const TriangleSoup& soup, const KdTreeOptions& options) {
+  checkLeafOptions(options);
   auto start = std::chrono::steady_clock::now();
   KdTree tree = options.split == SplitMethod::middle ? buildMiddleSplitTree(soup, options)
                                                      : buildSahTree(soup, options);
   addLeafBlocks(tree, soup);
+  addLeafClusters(tree, soup);
   tree.build_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return tree;

@@ -63,6 +63,12 @@ struct KdTreeOptions {
   // costs what one does. 0: no blocks.
   unsigned leaf_block_width = 0;
 
+  // Up to 32: the subtrees with at most this many leaves holding triangles
+  // become leaf clusters (leaf_cluster.h), searched by their leaves' boxes
+  // rather than by their splits. Needs the ordered traversal of cells with
+  // straddlers in the children. 0: none.
+  unsigned leaf_cluster_size = 0;
+
   // SAH nodes with at least this many references find their split among
   // the boundaries of bins over the node's box (one bin for every two
   // references, at most 1024 per axis), rather than at every event (0:

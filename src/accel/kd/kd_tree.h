@@ -6,6 +6,8 @@
 
 #include "accel/default_init_allocator.h"
 #include "accel/kd/kd_options.h"
+#include "accel/kd/leaf_cluster.h"
+#include "accel/kd/triangle_run.h"
 #include "geometry/bounds3.h"
 #include "geometry/triangle_block.h"
 
@@ -14,16 +16,20 @@
 
 namespace kdtrace {
 
-// A run of triangle references: triangle_indices[first, first + count).
-struct TriangleRun {
-  std::uint32_t first = 0;
-  std::uint32_t count = 0;
+// A leaf cluster's boxes: cluster_blocks[first_block, ...), the first
+// `leaves` lanes of them.
+struct LeafClusterRun {
+  std::uint32_t first_block = 0;
+  std::uint32_t leaves = 0;
 };
 
 // Eight bytes: the split (inner nodes) or the first reference (leaves), and
 // the axis (3: leaf) with the above child (inner) or the count (leaves).
+// A leaf cluster is a leaf whose count has kClusterFlag set: its first
+// block and its number of leaves; the subtree it stands for follows it.
 struct KdNode {
   static constexpr std::uint32_t kLeafTag = 3;
+  static constexpr std::uint32_t kClusterFlag = 1u << 29;
 
   union {
     float split;
@@ -39,10 +45,16 @@ struct KdNode {
   int axis() const { return static_cast<int>(bits & 3u); }
   std::uint32_t aboveChild() const { return bits >> 2; }
   TriangleRun leafTriangles() const { return {first, bits >> 2}; }
+  bool isCluster() const { return isLeaf() && ((bits >> 2) & kClusterFlag) != 0; }
+  LeafClusterRun cluster() const { return {first, (bits >> 2) & ~kClusterFlag}; }
 
   void makeLeaf(TriangleRun run) {
     first = run.first;
     bits = (run.count << 2) | kLeafTag;
+  }
+  void makeCluster(LeafClusterRun run) {
+    first = run.first_block;
+    bits = ((run.leaves | kClusterFlag) << 2) | kLeafTag;
   }
   void makeInner(int axis, float position, std::uint32_t above_child) {
     split = position;
@@ -72,6 +84,9 @@ struct KdTree {
   std::vector<std::uint32_t> triangle_indices;
   LeafBlocks<TriangleBlock4> blocks4;  // the leaf blocks of width 4
   LeafBlocks<TriangleBlock8> blocks8;  // or 8
+  // The leaf clusters' boxes (KdTreeOptions::leaf_cluster_size), each
+  // cluster's in consecutive blocks.
+  std::vector<LeafBoxBlock> cluster_blocks;
 
   // Figures of the build.
   unsigned max_depth = 0;
@@ -92,7 +107,8 @@ struct KdTree {
   std::size_t bytes() const {
     return nodes.size() * sizeof(KdNode) + inner_lists.size() * sizeof(TriangleRun) +
            boxes.size() * sizeof(Bounds3) + triangle_indices.size() * sizeof(std::uint32_t) +
-           blocks4.size() * sizeof(TriangleBlock4) + blocks8.size() * sizeof(TriangleBlock8);
+           blocks4.size() * sizeof(TriangleBlock4) + blocks8.size() * sizeof(TriangleBlock8) +
+           cluster_blocks.size() * sizeof(LeafBoxBlock);
   }
 };
 

@@ -1,0 +1,78 @@
+#pragma once
+// Leaf clusters (KdTreeOptions::leaf_cluster_size): the leaves of a small
+// subtree, kept as their boxes, eight to a block, in place of the
+// subtree's splits. A ray tests eight boxes with one SIMD slab test and
+// then visits the leaves it meets nearest first, instead of stepping down
+// through the subtree's planes and the empty space they cut off (deep in
+// the tree neighbouring rays part, and each step is a branch they do not
+// repeat). A leaf's box is its triangles' bounds within its cell: it holds
+// every point where a ray meets one of them there, so a ray that misses
+// the box cannot hit the leaf's triangles within the cell, and a hit
+// outside the cell is found in the leaf that holds it.
+
+#include "accel/kd/triangle_run.h"
+#include "geometry/simd_lanes.h"
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+namespace kdtrace {
+
+// Wider than the cells' kSlabSlack: a box's entry and exit come from
+// products with the inverse direction, a rounding more than a cell's, and
+// a box as thin as a flat leaf's has them equal.
+constexpr float kClusterSlack = 1 + 32 * std::numeric_limits<float>::epsilon();
+
+// A ray as the boxes' slab test reads it: origin and inverse direction in
+// every lane, the inverse finite (a zero direction component gives the
+// largest float, so that a box the ray runs alongside yields no NaN).
+struct ClusterRay {
+  Lanes8 origin[3], inverse[3];
+
+  ClusterRay(const float (&o)[3], const float (&inverse_direction)[3]) {
+    constexpr float kLargest = std::numeric_limits<float>::max();
+    for (int axis = 0; axis < 3; ++axis) {
+      const float d = inverse_direction[axis];
+      origin[axis] = Lanes8::broadcast(o[axis]);
+      inverse[axis] = Lanes8::broadcast(std::isinf(d) ? std::copysign(kLargest, d) : d);
+    }
+  }
+};
+
+// Eight leaves' boxes, component by component, with their runs. Lanes past
+// a cluster's last leaf hold an inverted box, which the cluster's leaf
+// count masks off in any case.
+struct alignas(32) LeafBoxBlock {
+  static constexpr int kWidth = 8;
+  float lo[3][kWidth], hi[3][kWidth];  // [axis][leaf]
+  TriangleRun runs[kWidth];
+
+  // The leaves (a bit each) whose boxes the ray meets within [0, t_max],
+  // and the parameter where it enters each.
+  int intersect(const ClusterRay& ray, Lanes8 t_max, Lanes8& t_enter) const {
+    Lanes8 t_exit = t_max;
+    t_enter = Lanes8::zero();
+    for (int axis = 0; axis < 3; ++axis) {
+      const Lanes8 t0 = (Lanes8::load(lo[axis]) - ray.origin[axis]) * ray.inverse[axis];
+      const Lanes8 t1 = (Lanes8::load(hi[axis]) - ray.origin[axis]) * ray.inverse[axis];
+      t_enter = max(t_enter, min(t0, t1));
+      t_exit = min(t_exit, max(t0, t1) * Lanes8::broadcast(kClusterSlack));
+    }
+    return lessEqual(t_enter, t_exit).mask();
+  }
+};
+static_assert(sizeof(LeafBoxBlock) == 256, "a block is four cache lines");
+
+// Of the leaves in met (a bit each), the one the ray enters first (the
+// lowest of equals).
+inline std::uint32_t firstEntered(std::uint32_t met, const float* t_enter) {
+  std::uint32_t first = static_cast<std::uint32_t>(__builtin_ctz(met));
+  for (std::uint32_t rest = met & (met - 1); rest != 0; rest &= rest - 1) {
+    const auto k = static_cast<std::uint32_t>(__builtin_ctz(rest));
+    if (t_enter[k] < t_enter[first]) first = k;
+  }
+  return first;
+}
+
+}  // namespace kdtrace
