@@ -120,7 +120,8 @@ TEST_F(KdtraceCommand, BadInputFailsWithOneLineAndNoImage) {
     EXPECT_FALSE(test_support::fileExists(directory + "/kdtrace.png"));
   }
   for (const char* arguments : {"render --width 0", "render --accel bvh", "render --split median", "render --heatmap x y.png",
-                                "render --repeat -1", "frobnicate"}) {
+                                "render --repeat -1", "render --accel classic --leaf-clusters 8",
+                                "render --leaf-clusters 33", "frobnicate"}) {
     CommandResult result = run(arguments);
     EXPECT_NE(result.exit_code, 0) << arguments;
     EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1) << result.err;
@@ -270,7 +271,8 @@ TEST_F(KdtraceCommand, HelpDocumentsEveryOption) {
   for (const char* option : {"--width", "--height", "--accel", "--split", "--straddle", "--bounds", "--traversal",
                              "--leaf-size", "--max-depth", "--traversal-cost", "--intersection-cost", "--empty-bonus",
                              "--camera", "--test", "--out", "--stats-json", "--repeat", "--heatmap", "--tess",
-                             "--termination-factor", "--extra-depth"})
+                             "--termination-factor", "--extra-depth", "--leaf-blocks", "--binned-above",
+                             "--leaf-clusters"})
     EXPECT_NE(result.out.find(option), std::string::npos) << option;
 }
 

@@ -56,6 +56,21 @@ std::vector<KdTreeOptions> allKdVariants() {
   });
   binned_node.binned_above = 64;
   variants.push_back(binned_node);
+  // Leaf clusters (the bench's trees above have them, of up to 32 leaves):
+  // of one (a subtree cutting off empty space around one leaf) under fast
+  // (no blocks), of eight under the SAH with straddlers in both children
+  // (the mailbox) and under the middle split.
+  KdTreeOptions single_leaf_clusters = fastOptions();
+  single_leaf_clusters.leaf_cluster_size = 1;
+  variants.push_back(single_leaf_clusters);
+  for (SplitMethod split : {SplitMethod::sah, SplitMethod::middle}) {
+    KdTreeOptions options = *std::find_if(variants.begin(), variants.end(), [split](const KdTreeOptions& o) {
+      return o.split == split && o.straddle == (split == SplitMethod::sah ? StraddlePolicy::both : StraddlePolicy::clip) &&
+             o.bounds == ChildBounds::cell && o.traversal == Traversal::ordered;
+    });
+    options.leaf_cluster_size = 8;
+    variants.push_back(options);
+  }
   return variants;
 }
 
@@ -64,6 +79,7 @@ std::string describe(const KdTreeOptions& o) {
   if (o.termination_factor != 1) name += "/termination " + std::to_string(o.termination_factor);
   if (o.leaf_block_width > 0) name += "/leaf blocks of " + std::to_string(o.leaf_block_width);
   if (o.binned_above > 0) name += "/binned above " + std::to_string(o.binned_above);
+  if (o.leaf_cluster_size > 0) name += "/leaf clusters of " + std::to_string(o.leaf_cluster_size);
   return name;
 }
 

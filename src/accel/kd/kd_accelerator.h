@@ -247,7 +247,7 @@ private:
   bool visitCluster(LeafClusterRun cluster, const AxisRay& axis_ray, Search<Test>& search, Hit& nearest,
                     QueryContext<Counting>& context) const {
     constexpr std::uint32_t kWidth = LeafBoxBlock::kWidth;
-    const ClusterRay ray(axis_ray.origin, axis_ray.inverse_direction);
+    const ClusterRay ray(axis_ray.origin, axis_ray.inverse_direction, axis_ray.above_first);
     const LeafBoxBlock* const blocks = tree_.cluster_blocks.data() + cluster.first_block;
     const Lanes8 t_max = Lanes8::broadcast(search.t_max * kClusterSlack);
     alignas(32) float t_enter[32];

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <thread>
 
 namespace kdtrace {
 
@@ -166,13 +165,9 @@ LeafBlocks<Block> makeLeafBlocks(const KdTree& tree, const TriangleSoup& soup) {
   first_block[0] = 0;
   for (std::size_t s = shares - 1; s > 0; --s)
     first_block[s] = firstLeafBlock(tree, first_node[s], first_node[s + 1], kWidth, first_block[s + 1]);
-  const auto fill = [&](std::size_t s) {
+  forEachShare(shares, [&](std::size_t s) {
     fillLeafBlocks<Block>(tree, soup, blocks, first_node[s], first_node[s + 1], first_block[s], first_block[s + 1]);
-  };
-  std::vector<std::thread> helpers;
-  for (std::size_t s = 1; s < shares; ++s) helpers.emplace_back(fill, s);
-  fill(0);
-  for (std::thread& helper : helpers) helper.join();
+  });
   return blocks;
 }
 

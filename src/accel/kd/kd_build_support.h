@@ -8,6 +8,7 @@
 #include "geometry/triangle_clipping.h"
 
 #include <algorithm>
+#include <thread>
 #include <vector>
 
 namespace kdtrace {
@@ -94,6 +95,16 @@ private:
   KdTree tree_;
   bool keeps_boxes_;
 };
+
+// work(s) for each share s of [0, shares), each on a thread of its own
+// (share 0 on the caller's).
+template <typename Work>
+void forEachShare(std::size_t shares, Work work) {
+  std::vector<std::thread> helpers;
+  for (std::size_t s = 1; s < shares; ++s) helpers.emplace_back(work, s);
+  work(0);
+  for (std::thread& helper : helpers) helper.join();
+}
 
 // The leaves' triangles as blocks of the options' width
 // (KdTreeOptions::leaf_block_width, none for 0), block k holding

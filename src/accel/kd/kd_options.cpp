@@ -41,6 +41,10 @@ KdTreeOptions fastOptions() {
 // 2 to 5 % slower, on the 208k teapot single rays 4 % faster and packets as
 // fast, on the 409k teapot, the dragon and the 1.6 M teapot 1 to 9 % faster
 // (and the trees were built a quarter sooner).
+//
+// Leaf clusters of up to 32 leaves: single rays 0.78 to 0.84 of the time
+// on the large bench scenes, 0.98 on the course's teapot (16: 0.81 to
+// 0.86; 64 no better); packets walk the subtrees as before.
 KdTreeOptions quickestOptions(std::size_t triangles) {
   KdTreeOptions options = fastOptions();
   options.termination_factor = 1;
@@ -49,6 +53,7 @@ KdTreeOptions quickestOptions(std::size_t triangles) {
   options.leaf_block_width = 8;
   options.intersection_cost = triangles >= kQuickestLargeScene ? 0.5f : 1;
   options.binned_above = 1024;
+  options.leaf_cluster_size = 32;
   return options;
 }
 

@@ -118,7 +118,8 @@ constexpr std::size_t kQuickestLargeScene = std::size_t(1) << 18;
 // leaf blocks are: fast without its refinement beyond the greedy SAH,
 // with a larger bonus for cutting off empty space, leaves as blocks of
 // eight, a block's test costed as one step (half a step on large scenes),
-// and nodes of 1024 triangles or more binned.
+// nodes of 1024 triangles or more binned, and leaf clusters of up to 32
+// leaves.
 KdTreeOptions quickestOptions(std::size_t triangles);
 
 std::string toString(SplitMethod);

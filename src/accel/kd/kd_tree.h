@@ -94,10 +94,11 @@ struct KdTree {
   std::size_t references = 0;  // triangles in leaves and inner lists, counted with repeats
   double build_seconds = 0;
 
-  // The node's own triangles: a leaf's, or an inner node's straddlers.
+  // The node's own triangles: a leaf's, or an inner node's straddlers (a
+  // leaf cluster has none: its leaves follow it).
   TriangleRun ownTriangles(std::uint32_t index) const {
     const KdNode& node = nodes[index];
-    if (node.isLeaf()) return node.leafTriangles();
+    if (node.isLeaf()) return node.isCluster() ? TriangleRun{} : node.leafTriangles();
     return inner_lists.empty() ? TriangleRun{} : inner_lists[index];
   }
 

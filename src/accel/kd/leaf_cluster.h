@@ -20,22 +20,22 @@
 namespace kdtrace {
 
 // Wider than the cells' kSlabSlack: a box's entry and exit come from
-// products with the inverse direction, a rounding more than a cell's, and
-// a box as thin as a flat leaf's has them equal.
+// products with the inverse direction, and a box as thin as a flat leaf's
+// has them equal.
 constexpr float kClusterSlack = 1 + 32 * std::numeric_limits<float>::epsilon();
 
 // A ray as the boxes' slab test reads it: origin and inverse direction in
-// every lane, the inverse finite (a zero direction component gives the
-// largest float, so that a box the ray runs alongside yields no NaN).
+// every lane, and by axis whether the direction's sign bit is set (the
+// ray then meets a box's high side first).
 struct ClusterRay {
   Lanes8 origin[3], inverse[3];
+  bool negative[3];
 
-  ClusterRay(const float (&o)[3], const float (&inverse_direction)[3]) {
-    constexpr float kLargest = std::numeric_limits<float>::max();
+  ClusterRay(const float (&o)[3], const float (&inverse_direction)[3], const bool (&sign_bit)[3]) {
     for (int axis = 0; axis < 3; ++axis) {
-      const float d = inverse_direction[axis];
       origin[axis] = Lanes8::broadcast(o[axis]);
-      inverse[axis] = Lanes8::broadcast(std::isinf(d) ? std::copysign(kLargest, d) : d);
+      inverse[axis] = Lanes8::broadcast(inverse_direction[axis]);
+      negative[axis] = sign_bit[axis];
     }
   }
 };
@@ -49,15 +49,21 @@ struct alignas(32) LeafBoxBlock {
   TriangleRun runs[kWidth];
 
   // The leaves (a bit each) whose boxes the ray meets within [0, t_max],
-  // and the parameter where it enters each.
+  // and the parameter where it enters each. Each axis's near side is the
+  // one the direction's sign says. A zero direction component makes the
+  // sides' parameters infinite, or NaN for a ray in a side's plane: max
+  // and min return their second operand for NaN, so that such a side then
+  // leaves the interval as it was (the ray runs along the box's face).
   int intersect(const ClusterRay& ray, Lanes8 t_max, Lanes8& t_enter) const {
     Lanes8 t_exit = t_max;
     t_enter = Lanes8::zero();
     for (int axis = 0; axis < 3; ++axis) {
-      const Lanes8 t0 = (Lanes8::load(lo[axis]) - ray.origin[axis]) * ray.inverse[axis];
-      const Lanes8 t1 = (Lanes8::load(hi[axis]) - ray.origin[axis]) * ray.inverse[axis];
-      t_enter = max(t_enter, min(t0, t1));
-      t_exit = min(t_exit, max(t0, t1) * Lanes8::broadcast(kClusterSlack));
+      const float* near = ray.negative[axis] ? hi[axis] : lo[axis];
+      const float* far = ray.negative[axis] ? lo[axis] : hi[axis];
+      const Lanes8 t_near = (Lanes8::load(near) - ray.origin[axis]) * ray.inverse[axis];
+      const Lanes8 t_far = (Lanes8::load(far) - ray.origin[axis]) * ray.inverse[axis];
+      t_enter = max(t_near, t_enter);
+      t_exit = min(t_far * Lanes8::broadcast(kClusterSlack), t_exit);
     }
     return lessEqual(t_enter, t_exit).mask();
   }

@@ -7,6 +7,8 @@
 
 #include "accel/kd/kd_build_support.h"
 
+#include <algorithm>
+
 namespace kdtrace {
 namespace {
 
@@ -37,10 +39,35 @@ public:
     nodes[index].makeInner(source.axis(), source.split, above_index);
   }
 
+  // The lanes' boxes, left for the build's threads: the triangles' bounds
+  // within each leaf's cell.
+  void fillBoxes() {
+    const std::size_t shares = std::min<std::size_t>(tree_.options.buildThreadCount(), 1 + pending_.size() / 4096);
+    forEachShare(shares, [&](std::size_t s) {
+      for (std::size_t i = pending_.size() * s / shares; i < pending_.size() * (s + 1) / shares; ++i) {
+        const PendingBox& p = pending_[i];
+        Bounds3 bounds;
+        for (std::uint32_t k = p.run.first; k < p.run.first + p.run.count; ++k)
+          bounds.extend(soup_.bounds(tree_.triangle_indices[k]));
+        const Bounds3 box = Bounds3::intersection(bounds, p.cell);
+        LeafBoxBlock& block = blocks[p.lane / LeafBoxBlock::kWidth];
+        const std::uint32_t lane = p.lane % LeafBoxBlock::kWidth;
+        for (int axis = 0; axis < 3; ++axis) block.lo[axis][lane] = box.lo[axis], block.hi[axis][lane] = box.hi[axis];
+      }
+    });
+  }
+
   std::vector<KdNode> nodes;
   std::vector<LeafBoxBlock> blocks;
 
 private:
+  // A lane (counted over all blocks) whose box is still to be filled.
+  struct PendingBox {
+    std::uint32_t lane;
+    TriangleRun run;
+    Bounds3 cell;
+  };
+
   std::uint32_t countLeaves(std::uint32_t node) {
     const KdNode& n = tree_.nodes[node];
     if (n.isLeaf()) return leaves_[node] = n.isEmptyLeaf() ? 0 : 1;
@@ -68,14 +95,9 @@ private:
     if (n.isLeaf()) {
       if (n.isEmptyLeaf()) return;
       const TriangleRun run = n.leafTriangles();
-      Bounds3 bounds;
-      for (std::uint32_t i = run.first; i < run.first + run.count; ++i)
-        bounds.extend(soup_.bounds(tree_.triangle_indices[i]));
-      const Bounds3 box = Bounds3::intersection(bounds, cell);
-      LeafBoxBlock& block = blocks[first_block + lane / LeafBoxBlock::kWidth];
-      const std::uint32_t k = lane++ % LeafBoxBlock::kWidth;
-      for (int axis = 0; axis < 3; ++axis) block.lo[axis][k] = box.lo[axis], block.hi[axis][k] = box.hi[axis];
-      block.runs[k] = run;
+      const std::uint32_t k = first_block * LeafBoxBlock::kWidth + lane++;
+      blocks[k / LeafBoxBlock::kWidth].runs[k % LeafBoxBlock::kWidth] = run;
+      pending_.push_back({k, run, cell});
       return;
     }
     Bounds3 below = cell, above = cell;
@@ -88,6 +110,7 @@ private:
   const TriangleSoup& soup_;
   const std::uint32_t limit_;
   std::vector<std::uint32_t> leaves_;  // each node's leaves with triangles
+  std::vector<PendingBox> pending_;
 };
 
 }  // namespace
@@ -96,6 +119,7 @@ void addLeafClusters(KdTree& tree, const TriangleSoup& soup) {
   if (tree.options.leaf_cluster_size == 0 || tree.nodes.empty()) return;
   LeafClusterWriter writer(tree, soup);
   writer.write(0, tree.boxes[0]);
+  writer.fillBoxes();
   tree.nodes = std::move(writer.nodes);
   tree.cluster_blocks = std::move(writer.blocks);
 }
