@@ -86,9 +86,9 @@ void expectLeafBlocksHoldTheLeaves(const KdTree& tree, const TriangleSoup& soup)
   const LeafBlocks<TriangleBlock<Lanes>>& blocks = tree.leafBlocks(Lanes());
   ASSERT_EQ(blocks.size(), (tree.triangle_indices.size() + kWidth - 1) / kWidth);
   std::vector<bool> covered(kWidth * blocks.size(), false);
-  for (std::uint32_t n = 0; n < tree.nodes.size(); ++n) {
-    if (!tree.nodes[n].isLeaf() || tree.ownTriangles(n).count == 0) continue;
-    const TriangleRun run = tree.ownTriangles(n);
+  for (const KdNode& node : tree.nodes) {
+    if (!node.isLeaf() || node.leafTriangles().count == 0) continue;
+    const TriangleRun run = node.leafTriangles();
     EXPECT_EQ(run.first % kWidth, 0u);
     for (std::uint32_t i = run.first; i < run.first + run.count; ++i) {
       covered[i] = true;
@@ -234,23 +234,9 @@ TEST(KdStructure, ParallelBuildGivesTheSameTree) {
   }
 }
 
-// A tree's nodes in depth-first order with leaf clusters passed over (each
-// followed by its subtree): a node's axis (3: leaf), split or run.
-std::vector<std::array<std::uint32_t, 3>> nodesPastClusters(const KdTree& tree, std::uint32_t n = 0) {
-  while (tree.nodes[n].isCluster()) ++n;
-  const KdNode& node = tree.nodes[n];
-  if (node.isLeaf()) return {{KdNode::kLeafTag, node.leafTriangles().first, node.leafTriangles().count}};
-  std::vector<std::array<std::uint32_t, 3>> order{{static_cast<std::uint32_t>(node.axis()), node.first, 0}};
-  for (std::uint32_t child : {n + 1, node.aboveChild()})
-    for (const auto& entry : nodesPastClusters(tree, child)) order.push_back(entry);
-  return order;
-}
-
-// The leaves holding triangles in the subtree at n, with their cells (a
-// cluster's, in the subtree that follows it).
+// The leaves holding triangles in the subtree at n, with their cells.
 void leavesWithTriangles(const KdTree& tree, std::uint32_t n, const Bounds3& cell,
                          std::vector<std::pair<TriangleRun, Bounds3>>& leaves) {
-  while (tree.nodes[n].isCluster()) ++n;
   const KdNode& node = tree.nodes[n];
   if (node.isLeaf()) {
     if (!node.isEmptyLeaf()) leaves.push_back({node.leafTriangles(), cell});
@@ -262,63 +248,75 @@ void leavesWithTriangles(const KdTree& tree, std::uint32_t n, const Bounds3& cel
   leavesWithTriangles(tree, node.aboveChild(), above, leaves);
 }
 
-// Checks each cluster under n (cell given) against the subtree that follows
-// it: its lanes are that subtree's leaves with triangles in depth-first
-// order, at most `limit` and more above it; each lane's box lies in its
-// leaf's cell and holds the points of the leaf's triangles within it.
-void expectClustersHoldTheirLeaves(const KdTree& tree, const TriangleSoup& soup, std::uint32_t n, const Bounds3& cell,
-                                   std::mt19937& random, int& clusters) {
-  const KdNode& node = tree.nodes[n];
-  if (node.isCluster()) {
-    ++clusters;
-    std::vector<std::pair<TriangleRun, Bounds3>> leaves;
-    leavesWithTriangles(tree, n + 1, cell, leaves);
-    const LeafClusterRun cluster = node.cluster();
-    ASSERT_EQ(cluster.leaves, leaves.size());
-    EXPECT_LE(cluster.leaves, tree.options.leaf_cluster_size);
-    for (std::uint32_t k = 0; k < cluster.leaves; ++k) {
-      const LeafBoxBlock& block = tree.cluster_blocks.at(cluster.first_block + k / LeafBoxBlock::kWidth);
-      const std::uint32_t lane = k % LeafBoxBlock::kWidth;
-      const auto& [run, leaf_cell] = leaves[k];
-      EXPECT_EQ(block.runs[lane].first, run.first);
-      EXPECT_EQ(block.runs[lane].count, run.count);
-      for (std::uint32_t i = run.first; i < run.first + run.count; ++i) {
-        const auto& c = soup.corners[tree.triangle_indices[i]];
-        for (int sample = 0; sample < 16; ++sample) {
-          float u = std::uniform_real_distribution<float>(0, 1)(random), v = std::uniform_real_distribution<float>(0, 1)(random);
-          if (u + v > 1) u = 1 - u, v = 1 - v;
-          // A point of the triangle (kept in its bounds, which rounding
-          // could leave), where it lies in the leaf's cell.
-          Vec3 p = sample < 3 ? c[sample] : c[0] + (c[1] - c[0]) * u + (c[2] - c[0]) * v;
-          const Bounds3 bounds = soup.bounds(tree.triangle_indices[i]);
-          bool in_cell = true;
-          for (int axis = 0; axis < 3; ++axis) {
-            p[axis] = std::clamp(p[axis], bounds.lo[axis], bounds.hi[axis]);
-            in_cell = in_cell && leaf_cell.lo[axis] <= p[axis] && p[axis] <= leaf_cell.hi[axis];
-          }
-          if (!in_cell) continue;
-          for (int axis = 0; axis < 3; ++axis) {
-            EXPECT_LE(block.lo[axis][lane], p[axis]);
-            EXPECT_GE(block.hi[axis][lane], p[axis]);
-          }
+// A cluster's lanes are the leaves with triangles of the subtree it stands
+// for, in depth-first order; each lane's box holds the points of its
+// leaf's triangles within the leaf's cell.
+void expectClusterHoldsItsLeaves(const KdTree& tree, const TriangleSoup& soup, LeafClusterRun cluster,
+                                 const std::vector<std::pair<TriangleRun, Bounds3>>& leaves, std::mt19937& random) {
+  ASSERT_EQ(cluster.leaves, leaves.size());
+  for (std::uint32_t k = 0; k < cluster.leaves; ++k) {
+    const LeafBoxBlock& block = tree.cluster_blocks.at(cluster.first_block + k / LeafBoxBlock::kWidth);
+    const std::uint32_t lane = k % LeafBoxBlock::kWidth;
+    const auto& [run, leaf_cell] = leaves[k];
+    EXPECT_EQ(block.runs[lane].first, run.first);
+    EXPECT_EQ(block.runs[lane].count, run.count);
+    for (std::uint32_t i = run.first; i < run.first + run.count; ++i) {
+      const auto& c = soup.corners[tree.triangle_indices[i]];
+      const Bounds3 bounds = soup.bounds(tree.triangle_indices[i]);
+      for (int sample = 0; sample < 16; ++sample) {
+        float u = std::uniform_real_distribution<float>(0, 1)(random), v = std::uniform_real_distribution<float>(0, 1)(random);
+        if (u + v > 1) u = 1 - u, v = 1 - v;
+        // A point of the triangle (kept in its bounds, which rounding could
+        // leave), where it lies in the leaf's cell.
+        Vec3 p = sample < 3 ? c[sample] : c[0] + (c[1] - c[0]) * u + (c[2] - c[0]) * v;
+        bool in_cell = true;
+        for (int axis = 0; axis < 3; ++axis) {
+          p[axis] = std::clamp(p[axis], bounds.lo[axis], bounds.hi[axis]);
+          in_cell = in_cell && leaf_cell.lo[axis] <= p[axis] && p[axis] <= leaf_cell.hi[axis];
+        }
+        if (!in_cell) continue;
+        for (int axis = 0; axis < 3; ++axis) {
+          EXPECT_LE(block.lo[axis][lane], p[axis]);
+          EXPECT_GE(block.hi[axis][lane], p[axis]);
         }
       }
     }
-    return;
   }
-  if (node.isLeaf()) return;
-  std::vector<std::pair<TriangleRun, Bounds3>> leaves;
-  leavesWithTriangles(tree, n, cell, leaves);
-  EXPECT_GT(leaves.size(), tree.options.leaf_cluster_size);  // else a cluster would stand for it
-  Bounds3 below = cell, above = cell;
-  below.hi[node.axis()] = above.lo[node.axis()] = node.split;
-  expectClustersHoldTheirLeaves(tree, soup, n + 1, below, random, clusters);
-  expectClustersHoldTheirLeaves(tree, soup, node.aboveChild(), above, random, clusters);
 }
 
-// Leaf clusters stand in front of the subtrees they replace for single
-// rays, which are as they were without clusters.
-TEST(KdStructure, LeafClustersStandForTheSubtreesThatFollowThem) {
+// Walks the single rays' nodes (from top) beside the tree's (from node,
+// cell given): the same nodes down to the clusters, each standing for a
+// subtree of at most the limit of leaves with triangles, below more.
+void expectClusterNodesFollowTheTree(const KdTree& tree, const TriangleSoup& soup, std::uint32_t top,
+                                     std::uint32_t node, const Bounds3& cell, std::mt19937& random, int& clusters) {
+  const KdNode& t = tree.cluster_nodes.at(top);
+  const KdNode& n = tree.nodes[node];
+  std::vector<std::pair<TriangleRun, Bounds3>> leaves;
+  leavesWithTriangles(tree, node, cell, leaves);
+  if (t.isCluster()) {
+    ++clusters;
+    EXPECT_FALSE(n.isLeaf());
+    EXPECT_LE(leaves.size(), tree.options.leaf_cluster_size);
+    expectClusterHoldsItsLeaves(tree, soup, t.cluster(), leaves, random);
+    return;
+  }
+  ASSERT_EQ(t.isLeaf(), n.isLeaf());
+  EXPECT_EQ(t.bits & 3u, n.bits & 3u);
+  EXPECT_EQ(t.first, n.first);  // the split, or the leaf's first reference
+  if (n.isLeaf()) {
+    EXPECT_EQ(t.bits, n.bits);
+    return;
+  }
+  EXPECT_GT(leaves.size(), tree.options.leaf_cluster_size);  // else a cluster would stand for it
+  Bounds3 below = cell, above = cell;
+  below.hi[n.axis()] = above.lo[n.axis()] = n.split;
+  expectClusterNodesFollowTheTree(tree, soup, top + 1, node + 1, below, random, clusters);
+  expectClusterNodesFollowTheTree(tree, soup, t.aboveChild(), n.aboveChild(), above, random, clusters);
+}
+
+// Leaf clusters leave the tree as it was and give single rays its upper
+// part down to them.
+TEST(KdStructure, LeafClustersStandForSmallSubtrees) {
   int clusters = 0;
   std::mt19937 random(5);
   for (const NamedScene& scene : differentialScenes()) {
@@ -329,9 +327,9 @@ TEST(KdStructure, LeafClustersStandForTheSubtreesThatFollowThem) {
       const KdTree tree = buildKdTree(scene.soup, options);
       options.leaf_cluster_size = 0;
       const KdTree plain = buildKdTree(scene.soup, options);
-      EXPECT_EQ(nodesPastClusters(tree), nodesPastClusters(plain));
-      EXPECT_EQ(tree.triangle_indices, plain.triangle_indices);
-      expectClustersHoldTheirLeaves(tree, scene.soup, 0, tree.boxes[0], random, clusters);
+      expectSameTree(tree, plain);
+      EXPECT_TRUE(plain.cluster_nodes.empty() && plain.cluster_blocks.empty());
+      expectClusterNodesFollowTheTree(tree, scene.soup, 0, 0, tree.boxes[0], random, clusters);
     }
   }
   EXPECT_GT(clusters, 100);

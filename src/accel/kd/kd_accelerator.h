@@ -184,7 +184,8 @@ private:
     // address, and current would then live in memory, not in registers.
     TraversalEntry current{0, t_enter, t_exit};
     TraversalEntry* const stack = context.stack.data();
-    const KdNode* const nodes = tree_.nodes.data();
+    // With leaf clusters single rays search the tree down to them.
+    const KdNode* const nodes = tree_.cluster_nodes.empty() ? tree_.nodes.data() : tree_.cluster_nodes.data();
     std::size_t stack_size = 0;
     while (true) {
       // Down to a leaf, pushing the far children the ray also crosses.

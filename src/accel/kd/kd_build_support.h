@@ -111,10 +111,9 @@ void forEachShare(std::size_t shares, Work work) {
 // triangle_indices[wk, wk + w) where a run covers them.
 void addLeafBlocks(KdTree& tree, const TriangleSoup& soup);
 
-// Puts a leaf cluster in front of each subtree with at most
-// options.leaf_cluster_size leaves that hold triangles (below a larger
-// subtree), laying the nodes out afresh in depth-first order. After
-// addLeafBlocks, which reads the leaves' runs from the nodes.
+// The tree's upper part for single rays (KdTree::cluster_nodes), each
+// subtree with at most options.leaf_cluster_size leaves that hold
+// triangles (below a larger subtree) a leaf cluster.
 void addLeafClusters(KdTree& tree, const TriangleSoup& soup);
 
 // The references' triangles, as the writer takes them.

@@ -155,12 +155,12 @@ private:
     Lanes t_best = Lanes::load(best);
     Lanes t_enter, t_exit;
     clipToSceneBox(ray, active_lanes, t_best, t_enter, t_exit);
-    const KdNode* const nodes = tree_.nodes.data();
-    std::uint32_t node = pastCluster(0);
+    std::uint32_t node = 0;
     std::size_t stack_size = 0;
     const Lanes slack = Lanes::broadcast(kSlabSlack);
     const Lanes relative = Lanes::broadcast(4 * std::numeric_limits<float>::epsilon());
     const Lanes sign_bit = Lanes::broadcast(-0.0f);
+    const KdNode* const nodes = tree_.nodes.data();
     const TriangleRun* const inner_lists = tree_.inner_lists.empty() ? nullptr : tree_.inner_lists.data();
     while (true) {
       // Lanes still looking here: a non-empty interval not beyond their hit.
@@ -176,8 +176,7 @@ private:
         const Lanes first_exit = min(t_exit, t_split + margin);
         const Lanes second_enter = max(t_enter, t_split - margin);
         const std::uint32_t below = node + 1, above = n.aboveChild();
-        const std::uint32_t first = pastCluster(positive[axis] ? below : above);
-        const std::uint32_t second = pastCluster(positive[axis] ? above : below);
+        const std::uint32_t first = positive[axis] ? below : above, second = positive[axis] ? above : below;
         // Empty leaves are neither visited nor pushed.
         const bool in_first = !nodes[first].isEmptyLeaf() && (live & lessEqual(t_enter, first_exit)).mask() != 0;
         const bool in_second = !nodes[second].isEmptyLeaf() && (live & lessEqual(second_enter, t_exit)).mask() != 0;
@@ -197,7 +196,7 @@ private:
         live = live & lessEqual(t_enter, t_exit) & lessEqual(t_enter, t_best * slack);
         descend = descend && live.mask() != 0;
       }
-      if (descend) testLeaf<AnyHit>(nodes[node].leafTriangles(), rays, ray, live, t_best, found, hits);
+      if (descend) testLeaf<AnyHit>(tree_.nodes[node].leafTriangles(), rays, ray, live, t_best, found, hits);
       // The next waiting node with a lane that can still find a nearer hit
       // (an occluded lane's best is -infinity: it waits for nothing).
       while (true) {
@@ -212,10 +211,6 @@ private:
       }
     }
   }
-
-  // Packets walk a leaf cluster's subtree, which follows it, not its boxes:
-  // the boxes would part the packet's rays.
-  std::uint32_t pastCluster(std::uint32_t node) const { return node + (tree_.nodes[node].isCluster() ? 1 : 0); }
 
   static int firstActive(const std::array<bool, kWidth>& active) {
     for (int i = 0; i < kWidth; ++i)

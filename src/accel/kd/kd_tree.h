@@ -25,8 +25,8 @@ struct LeafClusterRun {
 
 // Eight bytes: the split (inner nodes) or the first reference (leaves), and
 // the axis (3: leaf) with the above child (inner) or the count (leaves).
-// A leaf cluster is a leaf whose count has kClusterFlag set: its first
-// block and its number of leaves; the subtree it stands for follows it.
+// A leaf cluster (in a tree's cluster_nodes) is a leaf whose count has
+// kClusterFlag set: its first block and its number of leaves.
 struct KdNode {
   static constexpr std::uint32_t kLeafTag = 3;
   static constexpr std::uint32_t kClusterFlag = 1u << 29;
@@ -84,8 +84,10 @@ struct KdTree {
   std::vector<std::uint32_t> triangle_indices;
   LeafBlocks<TriangleBlock4> blocks4;  // the leaf blocks of width 4
   LeafBlocks<TriangleBlock8> blocks8;  // or 8
-  // The leaf clusters' boxes (KdTreeOptions::leaf_cluster_size), each
-  // cluster's in consecutive blocks.
+  // With leaf clusters (KdTreeOptions::leaf_cluster_size): the nodes as
+  // single rays search them, the tree's upper part down to its clusters,
+  // and the clusters' boxes, each cluster's in consecutive blocks.
+  std::vector<KdNode> cluster_nodes;
   std::vector<LeafBoxBlock> cluster_blocks;
 
   // Figures of the build.
@@ -94,11 +96,10 @@ struct KdTree {
   std::size_t references = 0;  // triangles in leaves and inner lists, counted with repeats
   double build_seconds = 0;
 
-  // The node's own triangles: a leaf's, or an inner node's straddlers (a
-  // leaf cluster has none: its leaves follow it).
+  // The node's own triangles: a leaf's, or an inner node's straddlers.
   TriangleRun ownTriangles(std::uint32_t index) const {
     const KdNode& node = nodes[index];
-    if (node.isLeaf()) return node.isCluster() ? TriangleRun{} : node.leafTriangles();
+    if (node.isLeaf()) return node.leafTriangles();
     return inner_lists.empty() ? TriangleRun{} : inner_lists[index];
   }
 
@@ -109,7 +110,7 @@ struct KdTree {
     return nodes.size() * sizeof(KdNode) + inner_lists.size() * sizeof(TriangleRun) +
            boxes.size() * sizeof(Bounds3) + triangle_indices.size() * sizeof(std::uint32_t) +
            blocks4.size() * sizeof(TriangleBlock4) + blocks8.size() * sizeof(TriangleBlock8) +
-           cluster_blocks.size() * sizeof(LeafBoxBlock);
+           cluster_nodes.size() * sizeof(KdNode) + cluster_blocks.size() * sizeof(LeafBoxBlock);
   }
 };
 

@@ -1,9 +1,9 @@
-// Leaf clusters (leaf_cluster.h) made from a built tree: each subtree with
-// at most leaf_cluster_size leaves holding triangles, below a larger one,
-// gets a node naming its leaves' boxes, written in front of the subtree
-// (the tree is written out again in depth-first order). Single rays search
-// the cluster by its boxes; packets, whose rays the boxes would part, walk
-// the subtree that follows it.
+// Leaf clusters (leaf_cluster.h) made from a built tree: the tree's upper
+// part written again in depth-first order for single rays, each subtree
+// with at most leaf_cluster_size leaves holding triangles (below a larger
+// one) written as one node naming its leaves' boxes. The tree's own nodes
+// stay as they were, for packets (whose rays the boxes would part) and
+// everything else.
 
 #include "accel/kd/kd_build_support.h"
 
@@ -19,23 +19,21 @@ public:
     countLeaves(0);
   }
 
-  // Writes node's subtree, whose cell is given, from nodes.size() on; a
-  // cluster (where `clustering` and the subtree is small enough) is
-  // followed by its subtree as it was, which packets walk.
-  void write(std::uint32_t node, const Bounds3& cell, bool clustering = true) {
+  // Writes node's subtree, whose cell is given, from nodes.size() on.
+  void write(std::uint32_t node, const Bounds3& cell) {
     const KdNode source = tree_.nodes[node];
-    if (clustering && !source.isLeaf() && leaves_[node] > 0 && leaves_[node] <= limit_) {
-      nodes.emplace_back().makeCluster(addCluster(node, cell));
-      clustering = false;
-    }
     const std::size_t index = nodes.size();
     nodes.push_back(source);
     if (source.isLeaf()) return;
+    if (leaves_[node] > 0 && leaves_[node] <= limit_) {
+      nodes[index].makeCluster(addCluster(node, cell));
+      return;
+    }
     Bounds3 below = cell, above = cell;
     below.hi[source.axis()] = above.lo[source.axis()] = source.split;
-    write(node + 1, below, clustering);
+    write(node + 1, below);
     const auto above_index = static_cast<std::uint32_t>(nodes.size());
-    write(source.aboveChild(), above, clustering);
+    write(source.aboveChild(), above);
     nodes[index].makeInner(source.axis(), source.split, above_index);
   }
 
@@ -120,7 +118,7 @@ void addLeafClusters(KdTree& tree, const TriangleSoup& soup) {
   LeafClusterWriter writer(tree, soup);
   writer.write(0, tree.boxes[0]);
   writer.fillBoxes();
-  tree.nodes = std::move(writer.nodes);
+  tree.cluster_nodes = std::move(writer.nodes);
   tree.cluster_blocks = std::move(writer.blocks);
 }
 
