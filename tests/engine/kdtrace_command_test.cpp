@@ -173,6 +173,7 @@ TEST_F(KdtraceCommand, RendersWithTheQuickestTree) {
   EXPECT_EQ(a["name"], "quickest");
   EXPECT_EQ(a["leaf_block_width"], 8);
   EXPECT_EQ(a["binned_above"], 1024);
+  EXPECT_EQ(a["leaf_cluster_size"], 32);
   EXPECT_FLOAT_EQ(a["intersection_cost"].get<float>(), 1.0f);
   EXPECT_EQ(json("s.json")["hits"], 17367);
   CommandResult large = run("render --accel quickest --test moller-trumbore --tess 70 --width 32 --height 32 "
@@ -180,6 +181,29 @@ TEST_F(KdtraceCommand, RendersWithTheQuickestTree) {
   ASSERT_EQ(large.exit_code, 0) << large.err;
   EXPECT_GE(json("l.json")["triangles"].get<std::size_t>(), kQuickestLargeScene);
   EXPECT_FLOAT_EQ(json("l.json")["accelerator"]["intersection_cost"].get<float>(), 0.5f);
+}
+
+// Leaf clusters take single rays through the course's teapot in a third
+// fewer steps (a block of eight boxes counts as one) to the same answers,
+// passing over some leaves the steps visited. The counts are the same
+// whatever the threads, and change only when the tree does.
+TEST_F(KdtraceCommand, LeafClustersTakeSingleRaysInFewerSteps) {
+  for (const char* clusters : {"0", "32"}) {
+    CommandResult result = run(std::string("render --accel quickest --test moller-trumbore --leaf-clusters ") + clusters +
+                               " --threads 2 --stats-json " + clusters + ".json");
+    ASSERT_EQ(result.exit_code, 0) << result.err;
+  }
+  const nlohmann::json without = json("0.json"), with = json("32.json");
+  EXPECT_EQ(with["hits"], without["hits"]);
+  EXPECT_EQ(with["occluded"], without["occluded"]);
+  EXPECT_EQ(with["nodes"], without["nodes"]);
+  EXPECT_EQ(without["traversal_steps"], 803629);
+  EXPECT_EQ(with["traversal_steps"], 514491);
+  EXPECT_EQ(without["intersection_tests"], 1187591);
+  EXPECT_EQ(with["intersection_tests"], 1186027);
+  EXPECT_EQ(without["leaves_visited"], 51121);
+  EXPECT_EQ(with["leaves_visited"], 50952);
+  EXPECT_GT(with["tree_bytes"], without["tree_bytes"]);
 }
 
 // From 2^18 triangles the bench's tree costs a block's test at half a step,
