@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <utility>
 
 namespace kdtrace {
 
@@ -56,6 +57,13 @@ struct Bounds3 {
   }
 
   // The common part of two boxes (empty when they do not meet).
+  // The box's parts below and above the plane at position on the axis.
+  std::pair<Bounds3, Bounds3> halves(int axis, float position) const {
+    std::pair<Bounds3, Bounds3> parts{*this, *this};
+    parts.first.hi[axis] = parts.second.lo[axis] = position;
+    return parts;
+  }
+
   static Bounds3 intersection(const Bounds3& a, const Bounds3& b) {
     Bounds3 r;
     for (int axis = 0; axis < 3; ++axis) {

@@ -107,9 +107,7 @@ PartBounds clippedPartBounds(const std::array<Vec3, 3>& triangle, const Bounds3&
   const Vec3 margin = roundingMargins(triangle, box);
   Polygon buffers[2];
   const Polygon& inside = clipToBox(triangle, Bounds3(box.lo - margin, box.hi + margin), buffers);
-  Bounds3 below_box = box, above_box = box;
-  below_box.hi[axis] = position;
-  above_box.lo[axis] = position;
+  const auto [below_box, above_box] = box.halves(axis, position);
   Polygon part;
   PartBounds parts;
   parts.below = boundsWithin(partOn(inside, axis, position + margin[axis], -1, part), below_box, margin);

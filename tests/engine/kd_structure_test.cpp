@@ -242,8 +242,7 @@ void leavesWithTriangles(const KdTree& tree, std::uint32_t n, const Bounds3& cel
     if (!node.isEmptyLeaf()) leaves.push_back({node.leafTriangles(), cell});
     return;
   }
-  Bounds3 below = cell, above = cell;
-  below.hi[node.axis()] = above.lo[node.axis()] = node.split;
+  const auto [below, above] = cell.halves(node.axis(), node.split);
   leavesWithTriangles(tree, n + 1, below, leaves);
   leavesWithTriangles(tree, node.aboveChild(), above, leaves);
 }
@@ -308,8 +307,7 @@ void expectClusterNodesFollowTheTree(const KdTree& tree, const TriangleSoup& sou
     return;
   }
   EXPECT_GT(leaves.size(), tree.options.leaf_cluster_size);  // else a cluster would stand for it
-  Bounds3 below = cell, above = cell;
-  below.hi[n.axis()] = above.lo[n.axis()] = n.split;
+  const auto [below, above] = cell.halves(n.axis(), n.split);
   expectClusterNodesFollowTheTree(tree, soup, top + 1, node + 1, below, random, clusters);
   expectClusterNodesFollowTheTree(tree, soup, t.aboveChild(), n.aboveChild(), above, random, clusters);
 }
@@ -389,9 +387,7 @@ double expectedCost(const KdTree& tree, const KdTreeOptions& options, std::uint3
   const double chance = cell.surfaceArea() / root_area;
   const KdNode& n = tree.nodes[node];
   if (n.isLeaf()) return chance * options.intersection_cost * options.leafTests(n.leafTriangles().count);
-  Bounds3 below = cell, above = cell;
-  below.hi[n.axis()] = n.split;
-  above.lo[n.axis()] = n.split;
+  const auto [below, above] = cell.halves(n.axis(), n.split);
   return chance * options.traversal_cost + expectedCost(tree, options, node + 1, below, root_area) +
          expectedCost(tree, options, n.aboveChild(), above, root_area);
 }

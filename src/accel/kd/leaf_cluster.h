@@ -13,7 +13,6 @@
 #include "accel/kd/triangle_run.h"
 #include "geometry/simd_lanes.h"
 
-#include <cmath>
 #include <cstdint>
 #include <limits>
 

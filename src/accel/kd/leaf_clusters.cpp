@@ -29,8 +29,7 @@ public:
       nodes[index].makeCluster(addCluster(node, cell));
       return;
     }
-    Bounds3 below = cell, above = cell;
-    below.hi[source.axis()] = above.lo[source.axis()] = source.split;
+    const auto [below, above] = cell.halves(source.axis(), source.split);
     write(node + 1, below);
     const auto above_index = static_cast<std::uint32_t>(nodes.size());
     write(source.aboveChild(), above);
@@ -76,8 +75,8 @@ private:
     const LeafClusterRun run{static_cast<std::uint32_t>(blocks.size()), leaves_[node]};
     blocks.resize(blocks.size() + (run.leaves + LeafBoxBlock::kWidth - 1) / LeafBoxBlock::kWidth);
     for (std::size_t b = run.first_block; b < blocks.size(); ++b) emptyBlock(blocks[b]);
-    std::uint32_t lane = 0;
-    addLeaves(node, cell, run.first_block, lane);
+    std::uint32_t lane = run.first_block * LeafBoxBlock::kWidth;
+    addLeaves(node, cell, lane);
     return run;
   }
 
@@ -86,22 +85,20 @@ private:
       for (int lane = 0; lane < LeafBoxBlock::kWidth; ++lane) block.lo[axis][lane] = 1, block.hi[axis][lane] = 0;
   }
 
-  // The subtree's leaves with triangles, from lane on (counting from the
-  // cluster's first block), in depth-first order.
-  void addLeaves(std::uint32_t node, const Bounds3& cell, std::uint32_t first_block, std::uint32_t& lane) {
+  // The subtree's leaves with triangles, in depth-first order, from lane
+  // on (counted over all blocks).
+  void addLeaves(std::uint32_t node, const Bounds3& cell, std::uint32_t& lane) {
     const KdNode& n = tree_.nodes[node];
     if (n.isLeaf()) {
       if (n.isEmptyLeaf()) return;
       const TriangleRun run = n.leafTriangles();
-      const std::uint32_t k = first_block * LeafBoxBlock::kWidth + lane++;
-      blocks[k / LeafBoxBlock::kWidth].runs[k % LeafBoxBlock::kWidth] = run;
-      pending_.push_back({k, run, cell});
+      blocks[lane / LeafBoxBlock::kWidth].runs[lane % LeafBoxBlock::kWidth] = run;
+      pending_.push_back({lane++, run, cell});
       return;
     }
-    Bounds3 below = cell, above = cell;
-    below.hi[n.axis()] = above.lo[n.axis()] = n.split;
-    addLeaves(node + 1, below, first_block, lane);
-    addLeaves(n.aboveChild(), above, first_block, lane);
+    const auto [below, above] = cell.halves(n.axis(), n.split);
+    addLeaves(node + 1, below, lane);
+    addLeaves(n.aboveChild(), above, lane);
   }
 
   const KdTree& tree_;

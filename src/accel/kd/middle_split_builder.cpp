@@ -36,9 +36,7 @@ private:
       writer_.makeLeaf(node, trianglesOf(references), depth);
       return;
     }
-    Bounds3 below_cell = box, above_cell = box;
-    below_cell.hi[axis] = split;
-    above_cell.lo[axis] = split;
+    const auto [below_cell, above_cell] = box.halves(axis, split);
     Partition parts = partition(references, axis, split);
     // Copying every triangle into both children is no progress either.
     const std::size_t below = parts.below.size(), above = parts.above.size();

@@ -36,6 +36,7 @@
 #include <memory_resource>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <type_traits>
 
 #include <immintrin.h>
@@ -127,9 +128,8 @@ private:
   // references, cells and triangle counts.
   template <typename Triangles>
   struct Children {
-    Children(const Bounds3& box, const Split& split) : below_cell(box), above_cell(box) {
-      below_cell.hi[split.axis] = split.position;
-      above_cell.lo[split.axis] = split.position;
+    Children(const Bounds3& box, const Split& split) {
+      std::tie(below_cell, above_cell) = box.halves(split.axis, split.position);
     }
     Triangles below, above;
     Bounds3 below_cell, above_cell;
