@@ -56,7 +56,6 @@ struct Bounds3 {
     return axis;
   }
 
-  // The common part of two boxes (empty when they do not meet).
   // The box's parts below and above the plane at position on the axis.
   std::pair<Bounds3, Bounds3> halves(int axis, float position) const {
     std::pair<Bounds3, Bounds3> parts{*this, *this};
@@ -64,6 +63,7 @@ struct Bounds3 {
     return parts;
   }
 
+  // The common part of two boxes (empty when they do not meet).
   static Bounds3 intersection(const Bounds3& a, const Bounds3& b) {
     Bounds3 r;
     for (int axis = 0; axis < 3; ++axis) {

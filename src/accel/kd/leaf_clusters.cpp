@@ -12,6 +12,10 @@
 namespace kdtrace {
 namespace {
 
+// Each build thread fills the boxes of at least this many leaves: fewer
+// are quicker filled than a thread is started.
+constexpr std::size_t kBoxesPerThread = 4096;
+
 class LeafClusterWriter {
 public:
   LeafClusterWriter(const KdTree& tree, const TriangleSoup& soup)
@@ -39,7 +43,7 @@ public:
   // The lanes' boxes, left for the build's threads: the triangles' bounds
   // within each leaf's cell.
   void fillBoxes() {
-    const std::size_t shares = std::min<std::size_t>(tree_.options.buildThreadCount(), 1 + pending_.size() / 4096);
+    const std::size_t shares = std::min<std::size_t>(tree_.options.buildThreadCount(), 1 + pending_.size() / kBoxesPerThread);
     forEachShare(shares, [&](std::size_t s) {
       for (std::size_t i = pending_.size() * s / shares; i < pending_.size() * (s + 1) / shares; ++i) {
         const PendingBox& p = pending_[i];
