@@ -78,6 +78,8 @@ nlohmann::ordered_json toJson(const RenderReport& r) {
   j["max_depth"] = r.tree ? r.tree->max_depth : 0;
   j["tree_references"] = r.tree ? r.tree->references : 0;
   j["tree_bytes"] = r.tree ? r.tree->bytes() : 0;
+  j["leaf_clusters"] = r.tree ? r.tree->leaf_clusters : 0;
+  j["cluster_nodes"] = r.tree ? r.tree->cluster_nodes.size() : 0;
   return j;
 }
 
@@ -96,6 +98,9 @@ void printTable(const RenderReport& r, std::ostream& out) {
     rows.push_back({"tree", grouped(r.tree->nodes.size()) + " nodes, " + grouped(r.tree->leaves) + " leaves, depth " +
                                 std::to_string(r.tree->max_depth) + ", " + grouped(r.tree->references) +
                                 " references, " + grouped(r.tree->bytes()) + " bytes"});
+    if (r.tree->leaf_clusters > 0)
+      rows.push_back({"leaf clusters", grouped(r.tree->leaf_clusters) + " (single rays search " +
+                                           grouped(r.tree->cluster_nodes.size()) + " nodes)"});
     rows.push_back({"build time", fixed(r.build_seconds * 1000, 1) + " ms"});
   }
   rows.insert(rows.end(), {

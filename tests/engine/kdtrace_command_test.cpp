@@ -204,6 +204,10 @@ TEST_F(KdtraceCommand, LeafClustersTakeSingleRaysInFewerSteps) {
   EXPECT_EQ(without["leaves_visited"], 51121);
   EXPECT_EQ(with["leaves_visited"], 50952);
   EXPECT_GT(with["tree_bytes"], without["tree_bytes"]);
+  EXPECT_EQ(without["leaf_clusters"], 0);
+  EXPECT_EQ(without["cluster_nodes"], 0);
+  EXPECT_GT(with["leaf_clusters"], 10);
+  EXPECT_LT(with["cluster_nodes"], with["nodes"]);
 }
 
 // From 2^18 triangles the bench's tree costs a block's test at half a step,

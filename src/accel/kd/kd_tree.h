@@ -94,6 +94,7 @@ struct KdTree {
   unsigned max_depth = 0;
   std::size_t leaves = 0;
   std::size_t references = 0;  // triangles in leaves and inner lists, counted with repeats
+  std::size_t leaf_clusters = 0;
   double build_seconds = 0;
 
   // The node's own triangles: a leaf's, or an inner node's straddlers.

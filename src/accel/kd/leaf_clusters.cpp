@@ -120,6 +120,8 @@ void addLeafClusters(KdTree& tree, const TriangleSoup& soup) {
   writer.write(0, tree.boxes[0]);
   writer.fillBoxes();
   tree.cluster_nodes = std::move(writer.nodes);
+  tree.leaf_clusters = static_cast<std::size_t>(
+      std::count_if(tree.cluster_nodes.begin(), tree.cluster_nodes.end(), [](const KdNode& n) { return n.isCluster(); }));
   tree.cluster_blocks = std::move(writer.blocks);
 }
 
