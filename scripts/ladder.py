@@ -42,19 +42,22 @@ STEPS = [
 # greedy SAH and with a larger empty bonus, then with Möller-Trumbore's
 # test, then with leaves as blocks of four and eight triangles tested at
 # once, then with the SAH costing a block's test as one traversal step,
-# then with the upper levels binned for a quicker build: the last is the
-# benchmark's tree.
+# then with the upper levels binned for a quicker build, then with leaf
+# clusters: the last is the benchmark's tree (quickest).
 QUICKEST = ["--accel", "fast", "--termination-factor", "1", "--extra-depth", "0", "--empty-bonus", "0.3"]
 TRADE_OFFS = [
     ("greedy: fast, termination factor 1, no extra depth, empty bonus 0.3", QUICKEST),
     ("+ Möller-Trumbore test", QUICKEST + ["--test", "moller-trumbore"]),
     ("+ leaf blocks of 4 (SSE)", QUICKEST + ["--test", "moller-trumbore", "--leaf-blocks", "4"]),
     ("+ leaf blocks of 8 (AVX)", QUICKEST + ["--test", "moller-trumbore", "--leaf-blocks", "8"]),
-    ("+ a block's test costed as one step: quickest",
+    ("+ a block's test costed as one step",
      QUICKEST + ["--test", "moller-trumbore", "--leaf-blocks", "8", "--intersection-cost", "1"]),
-    ("+ nodes of 1024 triangles or more binned (bench)",
+    ("+ nodes of 1024 triangles or more binned",
      QUICKEST + ["--test", "moller-trumbore", "--leaf-blocks", "8", "--intersection-cost", "1",
                  "--binned-above", "1024"]),
+    ("+ leaf clusters of 32: quickest (bench)",
+     QUICKEST + ["--test", "moller-trumbore", "--leaf-blocks", "8", "--intersection-cost", "1",
+                 "--binned-above", "1024", "--leaf-clusters", "32"]),
 ]
 
 
