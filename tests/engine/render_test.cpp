@@ -43,7 +43,9 @@ std::vector<AcceleratorChoice> ladder() {
   quickest.intersection_cost = 1;
   add("+ a block's test as one step", quickest);
   quickest.binned_above = 1024;
-  add("+ upper levels binned (the bench's tree)", quickest);
+  add("+ upper levels binned", quickest);
+  quickest.leaf_cluster_size = 32;
+  add("+ leaf clusters (the bench's tree)", quickest);
   return choices;
 }
 
