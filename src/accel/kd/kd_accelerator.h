@@ -184,8 +184,10 @@ private:
     // address, and current would then live in memory, not in registers.
     TraversalEntry current{0, t_enter, t_exit};
     TraversalEntry* const stack = context.stack.data();
-    // With leaf clusters single rays search the tree down to them.
-    const KdNode* const nodes = tree_.cluster_nodes.empty() ? tree_.nodes.data() : tree_.cluster_nodes.data();
+    // With leaf clusters single rays search the tree down to them (only
+    // there is a leaf whose count has the cluster flag a cluster).
+    const bool clustered = !tree_.cluster_nodes.empty();
+    const KdNode* const nodes = clustered ? tree_.cluster_nodes.data() : tree_.nodes.data();
     std::size_t stack_size = 0;
     while (true) {
       // Down to a leaf, pushing the far children the ray also crosses.
@@ -220,7 +222,7 @@ private:
       }
       if (reached_leaf) {
         const KdNode& leaf = nodes[current.node];
-        if (!Tight && leaf.isCluster()) {
+        if (!Tight && clustered && leaf.isCluster()) {
           if (visitCluster<Test, AnyHit>(leaf.cluster(), axis_ray, search, nearest, context)) return;
         } else {
           context.counter.leaf();
