@@ -40,8 +40,7 @@ struct ClusterRay {
 };
 
 // Eight leaves' boxes, component by component, with their runs. Lanes past
-// a cluster's last leaf hold an inverted box, which the cluster's leaf
-// count masks off in any case.
+// a cluster's last leaf are zero; the cluster's leaf count masks them off.
 struct alignas(32) LeafBoxBlock {
   static constexpr int kWidth = 8;
   float lo[3][kWidth], hi[3][kWidth];  // [axis][leaf]

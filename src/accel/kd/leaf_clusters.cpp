@@ -78,15 +78,9 @@ private:
   LeafClusterRun addCluster(std::uint32_t node, const Bounds3& cell) {
     const LeafClusterRun run{static_cast<std::uint32_t>(blocks.size()), leaves_[node]};
     blocks.resize(blocks.size() + (run.leaves + LeafBoxBlock::kWidth - 1) / LeafBoxBlock::kWidth);
-    for (std::size_t b = run.first_block; b < blocks.size(); ++b) emptyBlock(blocks[b]);
     std::uint32_t lane = run.first_block * LeafBoxBlock::kWidth;
     addLeaves(node, cell, lane);
     return run;
-  }
-
-  static void emptyBlock(LeafBoxBlock& block) {
-    for (int axis = 0; axis < 3; ++axis)
-      for (int lane = 0; lane < LeafBoxBlock::kWidth; ++lane) block.lo[axis][lane] = 1, block.hi[axis][lane] = 0;
   }
 
   // The subtree's leaves with triangles, in depth-first order, from lane
