@@ -40,6 +40,7 @@ add_library(kdtrace_engine
   src/render/heatmap.cpp
   src/render/image.cpp
   src/render/renderer.cpp
+  src/render/thread_pool.cpp
   src/scene/bezier_patch.cpp
   src/scene/bpt_reader.cpp
   src/scene/obj_loader.cpp

@@ -16,6 +16,7 @@ add_executable(engine_tests
   engine/sah_positions_test.cpp
   engine/scene_loader_test.cpp
   engine/teapot_test.cpp
+  engine/thread_pool_test.cpp
   engine/test_scenes.cpp
   engine/triangle_clipping_test.cpp)
 target_link_libraries(engine_tests PRIVATE kdtrace_engine test_support ZLIB::ZLIB GTest::gtest_main)

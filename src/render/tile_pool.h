@@ -5,11 +5,12 @@
 // mailbox and counters), padded to whole cache lines so that no two threads
 // ever write to the same line.
 
+#include "render/thread_pool.h"
+
 #include <algorithm>
 #include <atomic>
 #include <functional>
 #include <optional>
-#include <thread>
 #include <vector>
 
 namespace kdtrace {
@@ -29,9 +30,10 @@ inline std::vector<Tile> imageTiles(int width, int height) {
   return tiles;
 }
 
-// Calls work(tile, state) for every tile, on `threads` threads, each with the
-// state make_state() gave it; returns the states, one per thread. progress,
-// if given, is called by the first thread with the fraction of tiles taken.
+// Calls work(tile, state) for every tile, on `threads` threads (the caller
+// and the shared pool's), each with the state make_state() gave it; returns
+// the states, one per thread. progress, if given, is called by the first
+// thread with the fraction of tiles taken.
 template <typename MakeState, typename Work>
 auto forEachTile(int width, int height, int threads, MakeState make_state, Work work,
                  const std::function<void(double)>& progress = {}) {
@@ -52,10 +54,7 @@ auto forEachTile(int width, int height, int threads, MakeState make_state, Work 
       if (thread == 0 && progress) progress(double(std::min(next.load(), tiles.size())) / tiles.size());
     }
   };
-  std::vector<std::thread> pool;
-  for (int i = 1; i < threads; ++i) pool.emplace_back(run, i);
-  run(0);
-  for (std::thread& t : pool) t.join();
+  ThreadPool::shared().run(threads, run);
   std::vector<State> result;
   for (Padded& p : states) result.push_back(std::move(*p.state));
   return result;
