@@ -1,5 +1,7 @@
 #include "render/thread_pool.h"
 
+#include <exception>
+
 namespace kdtrace {
 
 ThreadPool& ThreadPool::shared() {
@@ -28,9 +30,17 @@ void ThreadPool::run(int count, const std::function<void(int)>& task) {
     ++run_number_;
   }
   wake_.notify_all();
-  task(0);
+  // The workers hold task: they finish before run returns, even when the
+  // caller's call throws.
+  std::exception_ptr failure;
+  try {
+    task(0);
+  } catch (...) {
+    failure = std::current_exception();
+  }
   std::unique_lock<std::mutex> lock(mutex_);
   finished_.wait(lock, [&] { return pending_ == 0; });
+  if (failure) std::rethrow_exception(failure);
 }
 
 void ThreadPool::serve(int index) {

@@ -25,8 +25,9 @@ public:
 
   // Calls task(i) for each i in [0, count), task(0) on the calling thread
   // and the others on the pool's threads (started as they are first
-  // needed), and returns once every call has. One run at a time: a second
-  // caller waits for the first.
+  // needed), and returns once every call has, rethrowing what task(0)
+  // threw (a worker's exception ends the program, as a thread's does). One
+  // run at a time: a second caller waits for the first.
   void run(int count, const std::function<void(int)>& task);
 
 private:

@@ -9,6 +9,7 @@
 #include <atomic>
 #include <chrono>
 #include <set>
+#include <stdexcept>
 #include <thread>
 #include <vector>
 
@@ -50,6 +51,21 @@ TEST(ThreadPool, RunsFromTwoCallersOneAfterTheOther) {
   other.join();
   EXPECT_EQ(calls.load(), 80);
   EXPECT_LE(most_inside.load(), 2) << "two runs overlapped";
+}
+
+TEST(ThreadPool, RethrowsTheCallersExceptionOnceTheWorkersAreDone) {
+  ThreadPool pool;
+  std::atomic<int> worker_calls{0};
+  EXPECT_THROW(pool.run(3,
+                        [&](int i) {
+                          if (i == 0) throw std::runtime_error("caller's call fails");
+                          std::this_thread::sleep_for(std::chrono::milliseconds(5));
+                          ++worker_calls;
+                        }),
+               std::runtime_error);
+  EXPECT_EQ(worker_calls.load(), 2);
+  pool.run(2, [&](int) { ++worker_calls; });  // the pool still serves
+  EXPECT_EQ(worker_calls.load(), 4);
 }
 
 TEST(ForEachTile, GivesEveryTileToOneThreadOnce) {
