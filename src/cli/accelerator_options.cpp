@@ -36,7 +36,7 @@ void addAcceleratorOptions(CLI::App& command, AcceleratorArguments& a) {
       ->check(CLI::Range(0.0f, 0.99f));
   command.add_option("--termination-factor", a.termination_factor,
                      "SAH: a node becomes a leaf when splitting costs this many times the leaf "
-                     "(default 1; fast: 1.3, which lets leaves hug the surface)")
+                     "(default 1; below 1 fewer splits; fast: 1.3, which lets leaves hug the surface)")
       ->check(CLI::Range(0.5f, 10.0f));
   command.add_option("--leaf-blocks", a.leaf_block_width,
                      "leaves as blocks of 4 or 8 triangles, tested at once (SSE, AVX) with --test moller-trumbore; "

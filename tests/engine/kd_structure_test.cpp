@@ -416,6 +416,40 @@ TEST(KdStructure, BinnedUpperLevelsCostAboutWhatTheExactOnesDo) {
   EXPECT_GT(binned_cost, 0.98 * exact_cost) << "exact " << exact_cost;
 }
 
+// Counts the nodes where `pruned` has a leaf and `full` splits, expecting
+// the same splits everywhere above them.
+int expectPrunedTree(const KdTree& pruned, std::uint32_t p, const KdTree& full, std::uint32_t f) {
+  const KdNode& a = pruned.nodes[p];
+  const KdNode& b = full.nodes[f];
+  if (a.isLeaf()) return b.isLeaf() ? 0 : 1;
+  EXPECT_FALSE(b.isLeaf()) << "node " << p;
+  if (b.isLeaf()) return 0;
+  EXPECT_EQ(a.axis(), b.axis()) << "node " << p;
+  EXPECT_EQ(a.split, b.split) << "node " << p;
+  return expectPrunedTree(pruned, p + 1, full, f + 1) + expectPrunedTree(pruned, a.aboveChild(), full, b.aboveChild());
+}
+
+// A termination factor below 1 makes a leaf of each node whose best split
+// saves less than that share of its leaf's cost: the greedy tree (factor
+// 1) cut short, its splits unchanged above, fewer nodes the lower the
+// factor.
+TEST(KdStructure, TerminationFactorBelowOnePrunesTheGreedyTree) {
+  for (int tess : {10, 20}) {
+    const TriangleSoup soup(makeTeapot(tess));
+    KdTreeOptions options = quickestOptions(soup.size());
+    options.build_threads = 1;
+    const KdTree greedy = buildKdTree(soup, options);
+    std::size_t nodes = greedy.nodes.size();
+    for (float factor : {0.95f, 0.9f, 0.8f}) {
+      options.termination_factor = factor;
+      const KdTree pruned = buildKdTree(soup, options);
+      EXPECT_LT(pruned.nodes.size(), nodes) << "factor " << factor << ", tess " << tess;
+      nodes = pruned.nodes.size();
+      EXPECT_GT(expectPrunedTree(pruned, 0, greedy, 0), 0) << "factor " << factor << ", tess " << tess;
+    }
+  }
+}
+
 TEST(KdStructure, EmptySceneGivesAnEmptyLeaf) {
   TriangleSoup empty;
   for (const KdTreeOptions& options : builderVariants()) {

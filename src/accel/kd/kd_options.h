@@ -50,7 +50,8 @@ struct KdTreeOptions {
   float intersection_cost = 1.5f;
   float empty_bonus = 0.2f;
   // A node becomes a leaf when its best split costs termination_factor
-  // times the leaf or more. 1 is the greedy SAH; above 1 it also makes
+  // times the leaf or more. 1 is the greedy SAH; below 1 it stops where a
+  // split saves too little (the greedy tree cut short); above 1 it also makes
   // splits that cost a little more than the leaf but pay off further down,
   // such as the first of the two that part triangles meeting along a
   // diagonal of the cell, so that leaves hug the surface more closely.

@@ -267,18 +267,20 @@ private:
     writer_.makeInner(node, split.axis, split.position, above_node);
   }
 
-  // Whether to split rather than make a leaf. A split that costs more than
-  // the leaf would is made only within the termination factor, and only a
-  // few times on a path before a split that parts triangles, so that
-  // triangles no plane can part (identical ones, say) are not copied level
-  // after level.
+  // Whether to split rather than make a leaf: when the split costs less
+  // than termination_factor times the leaf. Below 1 that leaves nodes whose
+  // best split saves too little; above 1 a split that costs more than the
+  // leaf would is made only a few times on a path before a split that parts
+  // triangles, so that triangles no plane can part (identical ones, say)
+  // are not copied level after level.
   bool worthSplitting(const Split& split, std::size_t count, Lineage& lineage) const {
     if (split.axis < 0 || !lineage.share.fits(childReferences(split.below, split.above, count))) return false;
     const float leaf_cost = options_.intersection_cost * options_.leafTests(count);
-    if (split.cost < leaf_cost) {
+    if (split.cost < std::min(1.0f, options_.termination_factor) * leaf_cost) {
       if (split.parts(count)) lineage.costly_splits = 0;
       return true;
     }
+    if (split.cost < leaf_cost) return false;  // a factor below 1
     ++lineage.costly_splits;
     return split.cost < options_.termination_factor * leaf_cost && lineage.costly_splits <= kCostlySplits;
   }
