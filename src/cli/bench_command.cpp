@@ -360,8 +360,13 @@ void scalingStudy(const BenchArguments& a) {
 // given applied on top of the first's), both traced with one thread, image
 // by image in turns; per mode the median of the runs' ratios B / A. Images
 // traced next to each other share the machine's speed of the moment, so
-// the ratios spread far less than separate runs do (two identical trees
-// come out within 1 % of each other here, separate runs within 10 %).
+// the ratios spread far less than separate runs do (separate runs differ
+// by 10 % here). Where a tree's memory lands matters too: with one tree
+// each, built and traced A then B, an identical second tree traced the
+// 1.6 M teapot 2 to 4 % faster, the first tree built being the slow one.
+// So a first tree is built and kept but not traced, then each tree twice
+// in the order A B B A; each run traces the four in that order, its ratio
+// the pair of B's times over the pair of A's.
 void versusStudy(const BenchArguments& a) {
   std::printf("kdtrace bench --versus \"%s\" on %s; medians of %d ratios, one thread\n", a.versus.c_str(),
               cpuName().c_str(), a.runs);
@@ -372,25 +377,34 @@ void versusStudy(const BenchArguments& a) {
     const auto [camera, lighting] = viewOf(scene);
     const TriangleSoup soup(scene.mesh);
     std::cerr << "bench: " << scene.name << ", " << scene.mesh.triangles.size() << " triangles: building\n";
-    const KdAccelerator first(soup, buildKdTree(soup, treeOptions(a, soup.size())));
-    const KdAccelerator second(soup, buildKdTree(soup, treeOptions(a, soup.size(), true)));
+    const KdTreeOptions options_a = treeOptions(a, soup.size()), options_b = treeOptions(a, soup.size(), true);
+    const KdTree first_build = buildKdTree(soup, options_a);  // kept, not traced
+    const KdAccelerator a1(soup, buildKdTree(soup, options_a));
+    const KdAccelerator b1(soup, buildKdTree(soup, options_b));
+    const KdAccelerator b2(soup, buildKdTree(soup, options_b));
+    const KdAccelerator a2(soup, buildKdTree(soup, options_a));
     std::vector<Measurement> measurements;
     withEngineTest(a.test, [&](auto test) {
-      for (const auto& [engine, system] : {std::pair{&first, "A"}, std::pair{&second, "B"}})
+      for (const auto& [engine, system] : {std::pair{&a1, "A"}, std::pair{&b1, "B"}, std::pair{&b2, "B"}, std::pair{&a2, "A"}})
         addEngineMeasurements<decltype(test)>(*engine, 0, camera, lighting, scene.size, 1, a.modes, measurements,
                                               system);
     });
     traceInTurns(a.runs, measurements);
-    const std::size_t modes = measurements.size() / 2;
+    const std::size_t modes = measurements.size() / 4;
     for (std::size_t k = 0; k < modes; ++k) {
-      const Measurement &m_a = measurements[k], &m_b = measurements[modes + k];
-      std::vector<double> ratios;
-      for (std::size_t run = 0; run < m_a.times.size(); ++run) ratios.push_back(m_b.times[run] / m_a.times[run]);
+      const Measurement &m_a1 = measurements[k], &m_b1 = measurements[modes + k];
+      const Measurement &m_b2 = measurements[2 * modes + k], &m_a2 = measurements[3 * modes + k];
+      std::vector<double> ratios, times_a, times_b;
+      for (std::size_t run = 0; run < m_a1.times.size(); ++run) {
+        times_a.push_back((m_a1.times[run] + m_a2.times[run]) / 2);
+        times_b.push_back((m_b1.times[run] + m_b2.times[run]) / 2);
+        ratios.push_back(times_b.back() / times_a.back());
+      }
       const auto pair = [](std::uint64_t x, std::uint64_t y) { return std::to_string(x) + " / " + std::to_string(y); };
       std::printf("  %-26s %-8s %10.2f %10.2f %8.3f %15s %15s\n",
-                  (scene.name + " (" + std::to_string(soup.size()) + ")").c_str(), m_a.mode.c_str(),
-                  median(m_a.times) * 1000, median(m_b.times) * 1000, median(ratios),
-                  pair(m_a.counts.hits, m_b.counts.hits).c_str(), pair(m_a.counts.occluded, m_b.counts.occluded).c_str());
+                  (scene.name + " (" + std::to_string(soup.size()) + ")").c_str(), m_a1.mode.c_str(),
+                  median(times_a) * 1000, median(times_b) * 1000, median(ratios),
+                  pair(m_a1.counts.hits, m_b1.counts.hits).c_str(), pair(m_a1.counts.occluded, m_b1.counts.occluded).c_str());
     }
     std::fflush(stdout);
   }
