@@ -385,7 +385,8 @@ void versusStudy(const BenchArguments& a) {
     const KdAccelerator a2(soup, buildKdTree(soup, options_a));
     std::vector<Measurement> measurements;
     withEngineTest(a.test, [&](auto test) {
-      for (const auto& [engine, system] : {std::pair{&a1, "A"}, std::pair{&b1, "B"}, std::pair{&b2, "B"}, std::pair{&a2, "A"}})
+      for (const auto& [engine, system] :
+           {std::pair{&a1, "A"}, std::pair{&b1, "B"}, std::pair{&b2, "B"}, std::pair{&a2, "A"}})
         addEngineMeasurements<decltype(test)>(*engine, 0, camera, lighting, scene.size, 1, a.modes, measurements,
                                               system);
     });
@@ -404,7 +405,8 @@ void versusStudy(const BenchArguments& a) {
       std::printf("  %-26s %-8s %10.2f %10.2f %8.3f %15s %15s\n",
                   (scene.name + " (" + std::to_string(soup.size()) + ")").c_str(), m_a1.mode.c_str(),
                   median(times_a) * 1000, median(times_b) * 1000, median(ratios),
-                  pair(m_a1.counts.hits, m_b1.counts.hits).c_str(), pair(m_a1.counts.occluded, m_b1.counts.occluded).c_str());
+                  pair(m_a1.counts.hits, m_b1.counts.hits).c_str(),
+                  pair(m_a1.counts.occluded, m_b1.counts.occluded).c_str());
     }
     std::fflush(stdout);
   }
