@@ -51,6 +51,10 @@ void addAcceleratorOptions(CLI::App& command, AcceleratorArguments& a) {
                      "subtrees of at most this many leaves with triangles searched by their leaves' boxes (SIMD slab "
                      "tests), not by their splits; ordered traversal of cells only (0: none, classic's and fast's)")
       ->check(CLI::Range(0, 32));
+  command.add_option("--packet-clusters", a.packet_clusters,
+                     "1: packets search the leaf clusters ray by ray, walking only the tree above them; 0: packets "
+                     "walk the clusters' subtrees (quickest: 1 from 2^20 triangles, with leaf clusters)")
+      ->check(CLI::Range(0, 1));
 }
 
 AcceleratorChoice finishChoice(const AcceleratorArguments& a, std::size_t triangles) {
@@ -78,6 +82,10 @@ AcceleratorChoice finishChoice(const AcceleratorArguments& a, std::size_t triang
   if (a.leaf_block_width >= 0) kd.leaf_block_width = static_cast<unsigned>(a.leaf_block_width);
   if (a.binned_above >= 0) kd.binned_above = static_cast<unsigned>(a.binned_above);
   if (a.leaf_cluster_size >= 0) kd.leaf_cluster_size = static_cast<unsigned>(a.leaf_cluster_size);
+  // The preset's packet search of clusters goes with its clusters; asked
+  // for without them, the build refuses it.
+  if (a.packet_clusters >= 0) kd.packets_search_clusters = a.packet_clusters == 1;
+  else if (kd.leaf_cluster_size == 0) kd.packets_search_clusters = false;
   return choice;
 }
 

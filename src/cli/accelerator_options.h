@@ -18,6 +18,7 @@ struct AcceleratorArguments {
   int leaf_block_width = -1;  // -1: the preset's
   int binned_above = -1;      // -1: the preset's
   int leaf_cluster_size = -1; // -1: the preset's
+  int packet_clusters = -1;   // -1: the preset's
 };
 
 void addAcceleratorOptions(CLI::App& command, AcceleratorArguments& arguments);

@@ -49,6 +49,23 @@ public:
     return query<Test, true>(ray, t_max, hit, context);
   }
 
+  // One leaf cluster's search for a ray whose search so far found `found`
+  // and the nearest hit at t_max (KdTreeOptions::packets_search_clusters:
+  // a packet's rays each search the clusters it reaches). True when an
+  // any-hit query is answered. The mailbox starts afresh: the ray's marks
+  // from clusters before are gone (the packet's other rays had it), so that
+  // a triangle met in an earlier cluster is tested again, to the same t.
+  template <typename Test, bool AnyHit, bool Counting>
+  bool searchCluster(LeafClusterRun cluster, const Ray& ray, float& t_max, bool& found, Hit& nearest,
+                     QueryContext<Counting>& context) const {
+    context.mailbox.nextRay();
+    Search<Test> search{Test::prepare(ray), t_max, found};
+    const bool answered = visitCluster<Test, AnyHit>(cluster, AxisRay(ray), search, nearest, context);
+    t_max = search.t_max;
+    found = search.found;
+    return answered;
+  }
+
 private:
   // The ray by axis, as the cell traversal reads it: a component is then
   // one load, where Vec3's operator[] branches on the axis (a branch the

@@ -70,6 +70,13 @@ struct KdTreeOptions {
   // straddlers in the children. 0: none.
   unsigned leaf_cluster_size = 0;
 
+  // With leaf clusters: packets walk the single rays' nodes, the tree's
+  // upper part, and search each cluster they reach ray by ray, as single
+  // rays do, rather than walking its subtree together. On the largest
+  // scenes a packet's rays have parted by then, and the tree's own nodes
+  // are more than the caches hold.
+  bool packets_search_clusters = false;
+
   // SAH nodes with at least this many references find their split among
   // the boundaries of bins over the node's box (one bin for every two
   // references, at most 1024 per axis), rather than at every event (0:
@@ -114,6 +121,8 @@ KdTreeOptions fastOptions();
 
 // Scenes of at least this many triangles are large to quickestOptions.
 constexpr std::size_t kQuickestLargeScene = std::size_t(1) << 18;
+// And of at least this many, huge.
+constexpr std::size_t kQuickestHugeScene = std::size_t(1) << 20;
 // The quickest trace measured, for a scene of this many triangles (the
 // benchmark's tree), traced with Möller-Trumbore's test, whose test the
 // leaf blocks are: fast without its refinement beyond the greedy SAH,

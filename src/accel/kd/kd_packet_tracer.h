@@ -4,6 +4,9 @@
 // Möller-Trumbore's on all lanes at once (Wald's packet traversal). The rays must agree in the sign of every
 // direction component, so that one order of children suits them all; a
 // packet that disagrees, or has a zero component, drops to single rays.
+// With KdTreeOptions::packets_search_clusters a packet walks only the tree
+// above its leaf clusters, and each ray searches the clusters it reaches
+// as a single ray does.
 //
 // Answers are exactly the single-ray ones (same triangle, same t). No
 // mailbox: a triangle met again in another leaf is tested again, which
@@ -160,7 +163,10 @@ private:
     const Lanes slack = Lanes::broadcast(kSlabSlack);
     const Lanes relative = Lanes::broadcast(4 * std::numeric_limits<float>::epsilon());
     const Lanes sign_bit = Lanes::broadcast(-0.0f);
-    const KdNode* const nodes = tree_.nodes.data();
+    // Searching clusters ray by ray, packets walk the single rays' nodes
+    // (only there is a leaf whose count has the cluster flag a cluster).
+    const bool search_clusters = tree_.options.packets_search_clusters;
+    const KdNode* const nodes = search_clusters ? tree_.cluster_nodes.data() : tree_.nodes.data();
     const TriangleRun* const inner_lists = tree_.inner_lists.empty() ? nullptr : tree_.inner_lists.data();
     while (true) {
       // Lanes still looking here: a non-empty interval not beyond their hit.
@@ -196,7 +202,10 @@ private:
         live = live & lessEqual(t_enter, t_exit) & lessEqual(t_enter, t_best * slack);
         descend = descend && live.mask() != 0;
       }
-      if (descend) testLeaf<AnyHit>(tree_.nodes[node].leafTriangles(), rays, ray, live, t_best, found, hits);
+      if (descend && search_clusters && nodes[node].isCluster())
+        searchCluster<AnyHit>(nodes[node].cluster(), rays, live, t_best, found, hits);
+      else if (descend)
+        testLeaf<AnyHit>(nodes[node].leafTriangles(), rays, ray, live, t_best, found, hits);
       // The next waiting node with a lane that can still find a nearer hit
       // (an occluded lane's best is -infinity: it waits for nothing).
       while (true) {
@@ -245,18 +254,36 @@ private:
     }
   }
 
+  // Each live ray through a leaf cluster, as a single ray searches it.
+  template <bool AnyHit>
+  void searchCluster(LeafClusterRun cluster, const std::array<Ray, kWidth>& rays, Lanes& live, Lanes& t_best,
+                     std::array<bool, kWidth>& found, std::array<Hit, kWidth>& hits) {
+    forEachLiveRay<AnyHit>(live, t_best, [&](int i, float& best) {
+      return accelerator_.searchCluster<Test, AnyHit>(cluster, rays[i], best, found[i], hits[i], context_);
+    });
+  }
+
   // Each live ray against the run's blocks, as a single ray tests them.
   template <typename BlockLanes, bool AnyHit>
   void testBlocksPerRay(TriangleRun run, const std::array<Ray, kWidth>& rays, Lanes& live, Lanes& t_best,
                         std::array<bool, kWidth>& found, std::array<Hit, kWidth>& hits) {
+    forEachLiveRay<AnyHit>(live, t_best, [&](int i, float& best) {
+      return testLeafBlocks<BlockLanes, AnyHit>(tree_, run, MollerTrumboreTest::prepare(rays[i]), best, found[i],
+                                                hits[i], context_.counter);
+    });
+  }
+
+  // search(i, best) for each live ray i, best its nearest hit so far,
+  // true when an any-hit query is answered: the ray is then done (its best
+  // -infinity, so that no node can hold a nearer hit) and no longer live.
+  template <bool AnyHit, typename Search>
+  void forEachLiveRay(Lanes& live, Lanes& t_best, Search search) {
     const int live_mask = live.mask();
     alignas(32) float bests[kWidth];
     t_best.store(bests);
     for (int i = 0; i < kWidth; ++i) {
       if (!(live_mask >> i & 1)) continue;
-      if (testLeafBlocks<BlockLanes, AnyHit>(tree_, run, MollerTrumboreTest::prepare(rays[i]), bests[i], found[i],
-                                             hits[i], context_.counter))
-        bests[i] = -std::numeric_limits<float>::infinity();  // done: no node can hold a nearer hit
+      if (search(i, bests[i])) bests[i] = -std::numeric_limits<float>::infinity();
     }
     t_best = Lanes::load(bests);
     if (AnyHit) live = andNot(lessEqual(t_best, Lanes::broadcast(-std::numeric_limits<float>::infinity())), live);
