@@ -52,9 +52,9 @@ void addAcceleratorOptions(CLI::App& command, AcceleratorArguments& a) {
                      "tests), not by their splits; ordered traversal of cells only (0: none, classic's and fast's)")
       ->check(CLI::Range(0, 32));
   command.add_option("--packet-clusters", a.packet_clusters,
-                     "1: packets search the leaf clusters ray by ray, walking only the tree above them; 0: packets "
-                     "walk the clusters' subtrees (quickest: 1 from 2^20 triangles, with leaf clusters)")
-      ->check(CLI::Range(0, 1));
+                     "packets of at most this many rays (4 or 8) search the leaf clusters ray by ray, walking only "
+                     "the tree above them (0: none; quickest: 4 from 2^19 triangles, 8 from 2^20)")
+      ->check(CLI::IsMember({0, 4, 8}));
 }
 
 AcceleratorChoice finishChoice(const AcceleratorArguments& a, std::size_t triangles) {
@@ -84,8 +84,8 @@ AcceleratorChoice finishChoice(const AcceleratorArguments& a, std::size_t triang
   if (a.leaf_cluster_size >= 0) kd.leaf_cluster_size = static_cast<unsigned>(a.leaf_cluster_size);
   // The preset's packet search of clusters goes with its clusters; asked
   // for without them, the build refuses it.
-  if (a.packet_clusters >= 0) kd.packets_search_clusters = a.packet_clusters == 1;
-  else if (kd.leaf_cluster_size == 0) kd.packets_search_clusters = false;
+  if (a.packet_clusters >= 0) kd.packet_cluster_width = static_cast<unsigned>(a.packet_clusters);
+  else if (kd.leaf_cluster_size == 0) kd.packet_cluster_width = 0;
   return choice;
 }
 

@@ -43,7 +43,7 @@ nlohmann::ordered_json configuration(const AcceleratorChoice& choice) {
   c["leaf_block_width"] = kd.leaf_block_width;
   c["binned_above"] = kd.binned_above;
   c["leaf_cluster_size"] = kd.leaf_cluster_size;
-  c["packets_search_clusters"] = kd.packets_search_clusters;
+  c["packet_cluster_width"] = kd.packet_cluster_width;
   c["build_threads"] = kd.build_threads;
   return c;
 }

@@ -121,7 +121,7 @@ TEST_F(KdtraceCommand, BadInputFailsWithOneLineAndNoImage) {
   }
   for (const char* arguments : {"render --width 0", "render --accel bvh", "render --split median", "render --heatmap x y.png",
                                 "render --repeat -1", "render --accel classic --leaf-clusters 8",
-                                "render --leaf-clusters 33", "render --accel quickest --leaf-clusters 0 --packet-clusters 1",
+                                "render --leaf-clusters 33", "render --accel quickest --leaf-clusters 0 --packet-clusters 8",
                                 "render --packet-clusters 2", "frobnicate"}) {
     CommandResult result = run(arguments);
     EXPECT_NE(result.exit_code, 0) << arguments;
@@ -182,17 +182,19 @@ TEST_F(KdtraceCommand, RendersWithTheQuickestTree) {
   ASSERT_EQ(large.exit_code, 0) << large.err;
   EXPECT_GE(json("l.json")["triangles"].get<std::size_t>(), kQuickestLargeScene);
   EXPECT_FLOAT_EQ(json("l.json")["accelerator"]["intersection_cost"].get<float>(), 0.5f);
-  // Packets search the clusters ray by ray from 2^20 triangles on, where
-  // the preset has clusters.
-  EXPECT_EQ(a["packets_search_clusters"], false);
-  EXPECT_EQ(json("l.json")["accelerator"]["packets_search_clusters"], false);
-  EXPECT_FALSE(quickestOptions(kQuickestHugeScene - 1).packets_search_clusters);
-  EXPECT_TRUE(quickestOptions(kQuickestHugeScene).packets_search_clusters);
+  // Packets of four search the clusters ray by ray from 2^19 triangles on,
+  // of eight from 2^20, where the preset has clusters.
+  EXPECT_EQ(a["packet_cluster_width"], 0);
+  EXPECT_EQ(json("l.json")["accelerator"]["packet_cluster_width"], 0);
+  EXPECT_EQ(quickestOptions(kQuickestClusterPackets4 - 1).packet_cluster_width, 0u);
+  EXPECT_EQ(quickestOptions(kQuickestClusterPackets4).packet_cluster_width, 4u);
+  EXPECT_EQ(quickestOptions(kQuickestClusterPackets8 - 1).packet_cluster_width, 4u);
+  EXPECT_EQ(quickestOptions(kQuickestClusterPackets8).packet_cluster_width, 8u);
   CommandResult huge = run("render --accel quickest --test moller-trumbore --tess 129 --width 16 --height 16 "
                            "--leaf-clusters 0 --stats-json h.json");
   ASSERT_EQ(huge.exit_code, 0) << huge.err;
-  EXPECT_GE(json("h.json")["triangles"].get<std::size_t>(), kQuickestHugeScene);
-  EXPECT_EQ(json("h.json")["accelerator"]["packets_search_clusters"], false);  // no clusters to search
+  EXPECT_GE(json("h.json")["triangles"].get<std::size_t>(), kQuickestClusterPackets8);
+  EXPECT_EQ(json("h.json")["accelerator"]["packet_cluster_width"], 0);  // no clusters to search
 }
 
 // Leaf clusters take single rays through the course's teapot in a third

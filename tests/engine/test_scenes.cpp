@@ -71,10 +71,11 @@ std::vector<KdTreeOptions> allKdVariants() {
     options.leaf_cluster_size = 8;
     variants.push_back(options);
   }
-  // Packets searching the clusters ray by ray: the bench's tree for huge
-  // scenes, and clusters of one.
-  variants.push_back(quickestOptions(kQuickestHugeScene));
-  single_leaf_clusters.packets_search_clusters = true;
+  // Packets searching the clusters ray by ray: of eight (and four) under
+  // the bench's tree for the largest scenes, of four (not eight) with
+  // clusters of one.
+  variants.push_back(quickestOptions(kQuickestClusterPackets8));
+  single_leaf_clusters.packet_cluster_width = 4;
   variants.push_back(single_leaf_clusters);
   return variants;
 }
@@ -85,7 +86,7 @@ std::string describe(const KdTreeOptions& o) {
   if (o.leaf_block_width > 0) name += "/leaf blocks of " + std::to_string(o.leaf_block_width);
   if (o.binned_above > 0) name += "/binned above " + std::to_string(o.binned_above);
   if (o.leaf_cluster_size > 0) name += "/leaf clusters of " + std::to_string(o.leaf_cluster_size);
-  if (o.packets_search_clusters) name += "/packets search clusters";
+  if (o.packet_cluster_width > 0) name += "/packets of " + std::to_string(o.packet_cluster_width) + " search clusters";
   return name;
 }
 

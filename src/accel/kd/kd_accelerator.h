@@ -50,7 +50,7 @@ public:
   }
 
   // One leaf cluster's search for a ray whose search so far found `found`
-  // and the nearest hit at t_max (KdTreeOptions::packets_search_clusters:
+  // and the nearest hit at t_max (KdTreeOptions::packet_cluster_width:
   // a packet's rays each search the clusters it reaches). True when an
   // any-hit query is answered. The mailbox starts afresh: the ray's marks
   // from clusters before are gone (the packet's other rays had it), so that

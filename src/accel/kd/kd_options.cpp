@@ -44,11 +44,11 @@ KdTreeOptions fastOptions() {
 //
 // Leaf clusters of up to 32 leaves: single rays 0.78 to 0.84 of the time
 // on the large bench scenes, 0.98 on the course's teapot (16: 0.81 to
-// 0.86; 64 no better); packets walk the subtrees as before, except on
-// huge scenes, where searching the clusters ray by ray took packets of
-// four and eight 0.91 / 0.94 of the time on the 1.6 M teapot and 0.94 /
-// 0.98 on a 1.08 M one, but 0.97 / 1.00 on a 774k teapot, 0.95 / 1.03 on
-// the dragon (871k) and 1.01 / 1.05 on a 409k teapot.
+// 0.86; 64 no better); packets walk the subtrees as before, except on the
+// largest scenes, where searching the clusters ray by ray took packets of
+// four and eight 0.91 / 0.94 of the time on the 1.6 M teapot, 0.94 / 0.98
+// on a 1.08 M one, 0.95 / 0.99 on the dragon (871k), 0.95 / 0.99 on a
+// 774k teapot, but 0.99 / 1.05 on a 409k teapot.
 KdTreeOptions quickestOptions(std::size_t triangles) {
   KdTreeOptions options = fastOptions();
   options.termination_factor = 1;
@@ -58,7 +58,9 @@ KdTreeOptions quickestOptions(std::size_t triangles) {
   options.intersection_cost = triangles >= kQuickestLargeScene ? 0.5f : 1;
   options.binned_above = 1024;
   options.leaf_cluster_size = 32;
-  options.packets_search_clusters = triangles >= kQuickestHugeScene;
+  options.packet_cluster_width = triangles >= kQuickestClusterPackets8   ? 8
+                                 : triangles >= kQuickestClusterPackets4 ? 4
+                                                                         : 0;
   return options;
 }
 

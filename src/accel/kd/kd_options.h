@@ -70,12 +70,13 @@ struct KdTreeOptions {
   // straddlers in the children. 0: none.
   unsigned leaf_cluster_size = 0;
 
-  // With leaf clusters: packets walk the single rays' nodes, the tree's
-  // upper part, and search each cluster they reach ray by ray, as single
-  // rays do, rather than walking its subtree together. On the largest
-  // scenes a packet's rays have parted by then, and the tree's own nodes
-  // are more than the caches hold.
-  bool packets_search_clusters = false;
+  // 4 or 8, with leaf clusters: packets of at most this many rays walk the
+  // single rays' nodes, the tree's upper part, and search each cluster
+  // they reach ray by ray, as single rays do, rather than walking its
+  // subtree together. On the largest scenes a packet's rays have parted by
+  // then (a narrow packet's sooner), and the tree's own nodes are more than
+  // the caches hold. 0: none.
+  unsigned packet_cluster_width = 0;
 
   // SAH nodes with at least this many references find their split among
   // the boundaries of bins over the node's box (one bin for every two
@@ -121,8 +122,10 @@ KdTreeOptions fastOptions();
 
 // Scenes of at least this many triangles are large to quickestOptions.
 constexpr std::size_t kQuickestLargeScene = std::size_t(1) << 18;
-// And of at least this many, huge.
-constexpr std::size_t kQuickestHugeScene = std::size_t(1) << 20;
+// From this many triangles on, the quickest tree's packets of four (and
+// from the second, of eight) search its leaf clusters ray by ray.
+constexpr std::size_t kQuickestClusterPackets4 = std::size_t(1) << 19;
+constexpr std::size_t kQuickestClusterPackets8 = std::size_t(1) << 20;
 // The quickest trace measured, for a scene of this many triangles (the
 // benchmark's tree), traced with Möller-Trumbore's test, whose test the
 // leaf blocks are: fast without its refinement beyond the greedy SAH,
