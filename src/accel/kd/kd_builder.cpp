@@ -18,15 +18,15 @@ void checkLeafOptions(const KdTreeOptions& options) {
                                 std::to_string(options.leaf_cluster_size));
   const bool cells_in_order = options.traversal == Traversal::ordered && options.bounds == ChildBounds::cell &&
                               options.straddle != StraddlePolicy::node;
+  if (options.leaf_cluster_size > 0 && !cells_in_order)
+    throw std::invalid_argument(
+        "leaf clusters need the ordered traversal of cells with straddlers in the children "
+        "(traversal=ordered, bounds=cell, straddle=both or clip)");
   if (options.packet_cluster_width != 0 && options.packet_cluster_width != 4 && options.packet_cluster_width != 8)
     throw std::invalid_argument("packets of 4 or 8 rays search leaf clusters ray by ray, not of " +
                                 std::to_string(options.packet_cluster_width));
   if (options.packet_cluster_width > 0 && options.leaf_cluster_size == 0)
     throw std::invalid_argument("packets search leaf clusters only in a tree with them (leaf clusters of 1 to 32)");
-  if (options.leaf_cluster_size > 0 && !cells_in_order)
-    throw std::invalid_argument(
-        "leaf clusters need the ordered traversal of cells with straddlers in the children "
-        "(traversal=ordered, bounds=cell, straddle=both or clip)");
 }
 
 }  // namespace
