@@ -32,6 +32,7 @@ add_library(kdtrace_engine
   src/accel/kd/kd_build_support.cpp
   src/accel/kd/kd_builder.cpp
   src/accel/kd/kd_options.cpp
+  src/accel/kd/cluster_ropes.cpp
   src/accel/kd/leaf_clusters.cpp
   src/accel/kd/middle_split_builder.cpp
   src/accel/kd/sah_builder.cpp

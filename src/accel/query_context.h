@@ -1,6 +1,7 @@
 #pragma once
-// What one thread's queries carry from ray to ray: its counters and, for
-// trees that store a triangle in several leaves, its mailbox.
+// What one thread's queries carry from ray to ray: its counters, for trees
+// that store a triangle in several leaves its mailbox, and for trees with
+// ropes where its last nearest hit was found.
 
 #include "accel/mailbox.h"
 #include "accel/trace_counters.h"
@@ -21,6 +22,12 @@ struct QueryContext {
   Counter<Counting> counter;
   Mailbox mailbox;
   std::vector<TraversalEntry> stack;  // sized once, for the deepest path
+  // With ropes (KdTreeOptions::cluster_ropes): the single rays' node (a
+  // cluster or a leaf) where the last nearest hit was found, where the next
+  // ray starting in that node's cell (a shadow ray from the hit, as a rule)
+  // begins its search. Any node would give the same answers: the search
+  // begins there only for a ray whose origin the cell holds.
+  std::uint32_t last_hit_node = ~0u;
 
   explicit QueryContext(std::size_t mailbox_triangles = 0, std::size_t stack_depth = 0)
       : mailbox(mailbox_triangles), stack(stack_depth) {}

@@ -55,6 +55,11 @@ void addAcceleratorOptions(CLI::App& command, AcceleratorArguments& a) {
                      "packets of at most this many rays (4 or 8) search the leaf clusters ray by ray, walking only "
                      "the tree above them (0: none; quickest: 4 from 2^19 triangles, 8 from 2^20)")
       ->check(CLI::IsMember({0, 4, 8}));
+  command.add_option("--ropes", a.ropes,
+                     "1: ropes between the cells above the leaf clusters; a single ray starting inside the scene (a "
+                     "shadow ray) starts in the cluster of its thread's last nearest hit and walks on from cell to "
+                     "cell (0: none; quickest: 1)")
+      ->check(CLI::IsMember({0, 1}));
 }
 
 AcceleratorChoice finishChoice(const AcceleratorArguments& a, std::size_t triangles) {
@@ -82,10 +87,12 @@ AcceleratorChoice finishChoice(const AcceleratorArguments& a, std::size_t triang
   if (a.leaf_block_width >= 0) kd.leaf_block_width = static_cast<unsigned>(a.leaf_block_width);
   if (a.binned_above >= 0) kd.binned_above = static_cast<unsigned>(a.binned_above);
   if (a.leaf_cluster_size >= 0) kd.leaf_cluster_size = static_cast<unsigned>(a.leaf_cluster_size);
-  // The preset's packet search of clusters goes with its clusters; asked
-  // for without them, the build refuses it.
+  // The preset's packet search of clusters and its ropes go with its
+  // clusters; asked for without them, the build refuses them.
   if (a.packet_clusters >= 0) kd.packet_cluster_width = static_cast<unsigned>(a.packet_clusters);
   else if (kd.leaf_cluster_size == 0) kd.packet_cluster_width = 0;
+  if (a.ropes >= 0) kd.cluster_ropes = a.ropes == 1;
+  else if (kd.leaf_cluster_size == 0) kd.cluster_ropes = false;
   return choice;
 }
 

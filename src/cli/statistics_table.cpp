@@ -44,6 +44,7 @@ nlohmann::ordered_json configuration(const AcceleratorChoice& choice) {
   c["binned_above"] = kd.binned_above;
   c["leaf_cluster_size"] = kd.leaf_cluster_size;
   c["packet_cluster_width"] = kd.packet_cluster_width;
+  c["cluster_ropes"] = kd.cluster_ropes;
   c["build_threads"] = kd.build_threads;
   return c;
 }
@@ -101,7 +102,8 @@ void printTable(const RenderReport& r, std::ostream& out) {
                                 " references, " + grouped(r.tree->bytes()) + " bytes"});
     if (r.tree->leaf_clusters > 0)
       rows.push_back({"leaf clusters", grouped(r.tree->leaf_clusters) + " (single rays search " +
-                                           grouped(r.tree->cluster_nodes.size()) + " nodes)"});
+                                           grouped(r.tree->cluster_nodes.size()) + " nodes" +
+                                           (r.tree->cluster_ropes.empty() ? ")" : ", with ropes)")});
     rows.push_back({"build time", fixed(r.build_seconds * 1000, 1) + " ms"});
   }
   rows.insert(rows.end(), {

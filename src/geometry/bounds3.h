@@ -39,6 +39,11 @@ struct Bounds3 {
     extend(b.hi);
   }
 
+  // Inside, not on a side (NaN never is).
+  bool holdsStrictly(const Vec3& p) const {
+    return lo.x < p.x && p.x < hi.x && lo.y < p.y && p.y < hi.y && lo.z < p.z && p.z < hi.z;
+  }
+
   Vec3 extent() const { return hi - lo; }
 
   float surfaceArea() const {

@@ -38,6 +38,8 @@ void traceTile(const Tile& tile, const Mesh& mesh, const Structure& structure, c
       Hit hit;
       if (structure.template nearestHit<Test>(ray, infinity, hit, state.primary)) {
         ++state.statistics.hits;
+        // The shadow ray starts where the hit was found (trees with ropes).
+        state.shadow.last_hit_node = state.primary.last_hit_node;
         bool in_shadow = structure.template occluded<Test>(lighting.shadowRay(ray, hit), 1.0f, state.shadow);
         state.statistics.occluded += in_shadow;
         result.image.set(x, y, lighting.shade(mesh, ray, hit, in_shadow));

@@ -146,6 +146,143 @@ TEST(KdEquivalenceBeyondTheBox, EveryVariantAnswersWithTrianglesFarAway) {
   expectSameAnswersOnRaysInto(object, scene);
 }
 
+// A ray starting at the hit of another (rays[from]), as shadow rays and
+// secondary rays do.
+struct RayFromHit {
+  std::size_t from;
+  Ray ray;
+};
+
+// From each hit of the rays (brute force's, Möller-Trumbore's test):
+// pulled back towards the ray's origin, on the hit and pushed past it, a
+// ray to a random point around the scene (a shadow ray to a light,
+// reaching it at t = 1), one in a random direction and one in a random
+// axis plane.
+std::vector<RayFromHit> raysFromHits(const TriangleSoup& soup, const std::vector<Ray>& rays) {
+  BruteForce brute(soup);
+  auto context = brute.makeContext<false>();
+  std::mt19937 random(13);
+  Bounds3 box;
+  for (std::size_t i = 0; i < soup.size(); ++i)
+    if (!soup.isNonFinite(i)) box.extend(soup.bounds(i));
+  const Bounds3 around(box.lo - box.extent(), box.hi + box.extent());
+  std::vector<RayFromHit> from_hits;
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    Hit hit;
+    if (!brute.nearestHit<MollerTrumboreTest>(rays[i], std::numeric_limits<float>::infinity(), hit, context)) continue;
+    for (float scale : {0.9999f, 1.0f, 1.0001f}) {
+      const Vec3 origin = rays[i].origin + rays[i].direction * (hit.t * scale);
+      Vec3 in_plane = randomDirection(random);
+      in_plane[random() % 3] = 0;
+      for (const Vec3& direction : {randomPoint(random, around) - origin, randomDirection(random), in_plane})
+        from_hits.push_back({i, {origin, direction}});
+    }
+  }
+  return from_hits;
+}
+
+// A tree's answers to the rays from hits: each ray's nearest hit and its
+// any-hit query (t_max = 1), each right after the query of the ray whose
+// hit it starts at (with ropes the search then begins in that hit's
+// cluster) and after another ray's (another cluster's, which mostly does
+// not hold the origin); and the tree's steps.
+struct AnswersFromHits {
+  std::vector<bool> found, occluded;
+  std::vector<Hit> nearest;
+  std::uint64_t steps = 0;
+};
+
+template <typename Test>
+AnswersFromHits answersFromHits(const KdAccelerator& tree, const std::vector<Ray>& rays,
+                                const std::vector<RayFromHit>& from_hits) {
+  auto context = tree.makeContext<true>();
+  const float infinity = std::numeric_limits<float>::infinity();
+  AnswersFromHits answers;
+  for (const RayFromHit& r : from_hits) {
+    for (std::size_t start : {r.from, (r.from + 1) % rays.size()}) {
+      Hit hit, ignored;
+      tree.nearestHit<Test>(rays[start], infinity, ignored, context);
+      answers.found.push_back(tree.nearestHit<Test>(r.ray, infinity, hit, context));
+      answers.nearest.push_back(hit);
+      tree.nearestHit<Test>(rays[start], infinity, ignored, context);
+      answers.occluded.push_back(tree.occluded<Test>(r.ray, 1.0f, context));
+    }
+  }
+  answers.steps = context.counter.counts.traversal_steps;
+  return answers;
+}
+
+// Walls of a room: axis-aligned squares of two triangles each, on planes
+// where the SAH splits, and small triangles strewn between them.
+TriangleSoup room() {
+  std::mt19937 random(99);
+  TriangleSoup soup;
+  for (int axis = 0; axis < 3; ++axis) {
+    const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+    for (float wall : {0.0f, 4.0f, 10.0f})
+      for (int i = 0; i < 10; ++i)
+        for (int j = 0; j < 10; ++j) {
+          Vec3 a;
+          a[axis] = wall, a[u] = static_cast<float>(i), a[v] = static_cast<float>(j);
+          Vec3 b = a, d = a;
+          b[u] += 1;
+          d[v] += 1;
+          const Vec3 c = b + (d - a);
+          soup.corners.push_back({a, b, c});
+          soup.corners.push_back({a, c, d});
+        }
+  }
+  for (int i = 0; i < 500; ++i) {
+    const Vec3 a = randomPoint(random, Bounds3(Vec3(0, 0, 0), Vec3(10, 10, 10)));
+    soup.corners.push_back({a, a + randomDirection(random) * 0.5f, a + randomDirection(random) * 0.5f});
+  }
+  return soup;
+}
+
+// With ropes a ray whose origin lies in the cell of the cluster where its
+// context's last nearest hit was found searches from there, cell after
+// cell; it must find what the search from the root finds, bit for bit, for
+// rays from hits, for every variant with ropes against the same tree
+// without them, on the differential scenes and a room of axis-aligned
+// walls. On the teapot the bench's tree takes fewer steps with its ropes
+// than without (so that the ropes were used).
+TEST(KdEquivalenceFromHits, RopesFindWhatTheSearchFromTheRootFinds) {
+  std::vector<NamedScene> scenes = differentialScenes();
+  scenes.push_back({"room", room()});
+  for (const NamedScene& scene : scenes) {
+    const std::vector<Ray> rays = differentialRays(scene.soup, 1500, 11);
+    const std::vector<RayFromHit> from_hits = raysFromHits(scene.soup, rays);
+    for (TriangleTestKind kind : {TriangleTestKind::optimized, TriangleTestKind::moller_trumbore}) {
+      withTriangleTest(kind, [&](auto test) {
+        using Test = decltype(test);
+        for (KdTreeOptions options : allKdVariants()) {
+          if (!options.cluster_ropes) continue;
+          const AnswersFromHits with =
+              answersFromHits<Test>(KdAccelerator(scene.soup, buildKdTree(scene.soup, options)), rays, from_hits);
+          options.cluster_ropes = false;
+          const AnswersFromHits without =
+              answersFromHits<Test>(KdAccelerator(scene.soup, buildKdTree(scene.soup, options)), rays, from_hits);
+          int mismatches = 0;
+          for (std::size_t q = 0; q < with.found.size() && mismatches < 5; ++q) {
+            const bool same = with.found[q] == without.found[q] && with.occluded[q] == without.occluded[q] &&
+                              (!with.found[q] || (with.nearest[q].triangle == without.nearest[q].triangle &&
+                                                  with.nearest[q].t == without.nearest[q].t));
+            if (same) continue;
+            ++mismatches;
+            ADD_FAILURE() << scene.name << ", " << describe(options) << ", from the hit of ray "
+                          << from_hits[q / 2].from << (q % 2 ? ", after another ray" : "") << ": ropes "
+                          << with.found[q] << " triangle " << with.nearest[q].triangle << " t " << with.nearest[q].t
+                          << " occluded " << with.occluded[q] << "; from the root " << without.found[q]
+                          << " triangle " << without.nearest[q].triangle << " t " << without.nearest[q].t
+                          << " occluded " << without.occluded[q];
+          }
+          if (scene.name == "teapot" && options.leaf_cluster_size == 32) EXPECT_LT(with.steps, without.steps);
+        }
+      });
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Tests, KdEquivalence,
                          ::testing::Values(TriangleTestKind::plain, TriangleTestKind::optimized,
                                            TriangleTestKind::watertight, TriangleTestKind::moller_trumbore),

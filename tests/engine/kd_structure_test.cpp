@@ -1,6 +1,7 @@
 // The k-d tree builders: every triangle that can be hit is stored where rays
 // will find it, and degenerate input keeps depth and memory bounded.
 
+#include "accel/kd/kd_accelerator.h"
 #include "accel/kd/kd_build_support.h"
 #include "accel/kd/kd_builder.h"
 #include "engine/test_scenes.h"
@@ -324,6 +325,7 @@ TEST(KdStructure, LeafClustersStandForSmallSubtrees) {
       SCOPED_TRACE(scene.name + ", " + describe(options));
       const KdTree tree = buildKdTree(scene.soup, options);
       options.leaf_cluster_size = 0;
+      options.cluster_ropes = false;  // ropes join the cells above clusters
       const KdTree plain = buildKdTree(scene.soup, options);
       expectSameTree(tree, plain);
       EXPECT_TRUE(plain.cluster_nodes.empty() && plain.cluster_blocks.empty());
@@ -331,6 +333,115 @@ TEST(KdStructure, LeafClustersStandForSmallSubtrees) {
     }
   }
   EXPECT_GT(clusters, 100);
+}
+
+// Whether cell b lies beyond the face (axis, side) of cell and holds all
+// of it.
+bool holdsFace(const Bounds3& b, const Bounds3& cell, int axis, int side) {
+  if ((side == 1 ? b.lo[axis] : b.hi[axis]) != (side == 1 ? cell.hi[axis] : cell.lo[axis])) return false;
+  for (int other = 0; other < 3; ++other)
+    if (other != axis && !(b.lo[other] <= cell.lo[other] && cell.hi[other] <= b.hi[other])) return false;
+  return true;
+}
+
+// Each node of the single rays' knows its cell, and each rope leads across
+// its face: to none for a face on the scene's box, otherwise to a node
+// beyond the face holding all of it, whose children do not, unless the
+// child would lie in the face's plane or touch its edge (where the
+// traversal from the parent searches both sides of the plane).
+void expectRopesLeadAcrossFaces(const KdTree& tree, std::uint32_t node, const Bounds3& cell, int& ropes) {
+  const NodeRopes& r = tree.cluster_ropes.at(node);
+  for (int axis = 0; axis < 3; ++axis) {
+    EXPECT_EQ(r.cell.lo[axis], cell.lo[axis]);
+    EXPECT_EQ(r.cell.hi[axis], cell.hi[axis]);
+  }
+  const Bounds3& scene = tree.boxes[0];
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int side = 0; side < 2; ++side) {
+      const std::uint32_t beyond = r.beyond[axis][side];
+      const float face = side == 1 ? cell.hi[axis] : cell.lo[axis];
+      if (face == (side == 1 ? scene.hi[axis] : scene.lo[axis])) {
+        EXPECT_EQ(beyond, NodeRopes::kNone);
+        continue;
+      }
+      ASSERT_LT(beyond, tree.cluster_ropes.size());
+      const Bounds3& b = tree.cluster_ropes[beyond].cell;
+      EXPECT_TRUE(holdsFace(b, cell, axis, side)) << "node " << node << " axis " << axis << " side " << side;
+      ++ropes;
+      const KdNode& n = tree.cluster_nodes[beyond];
+      if (n.isLeaf()) continue;
+      const int split_axis = n.axis();
+      const bool in_plane = split_axis == axis && n.split == face;
+      const bool touches = split_axis != axis && (n.split == cell.lo[split_axis] || n.split == cell.hi[split_axis]);
+      if (in_plane || touches) continue;
+      const auto [below, above] = b.halves(split_axis, n.split);
+      EXPECT_FALSE(holdsFace(below, cell, axis, side) || holdsFace(above, cell, axis, side))
+          << "node " << node << ": a smaller node beyond the face";
+    }
+  }
+  const KdNode& n = tree.cluster_nodes[node];
+  if (n.isLeaf()) return;
+  const auto [below, above] = cell.halves(n.axis(), n.split);
+  expectRopesLeadAcrossFaces(tree, node + 1, below, ropes);
+  expectRopesLeadAcrossFaces(tree, n.aboveChild(), above, ropes);
+}
+
+TEST(KdStructure, RopesLeadToTheSmallestNodeBeyondEachFace) {
+  int ropes = 0;
+  for (const NamedScene& scene : differentialScenes()) {
+    for (unsigned limit : {1u, 8u, 32u}) {
+      KdTreeOptions options = quickestOptions(0);
+      options.leaf_cluster_size = limit;
+      SCOPED_TRACE(scene.name + ", " + describe(options));
+      const KdTree tree = buildKdTree(scene.soup, options);
+      ASSERT_EQ(tree.cluster_ropes.size(), tree.cluster_nodes.size());
+      expectRopesLeadAcrossFaces(tree, 0, tree.boxes[0], ropes);
+      options.cluster_ropes = false;
+      EXPECT_TRUE(buildKdTree(scene.soup, options).cluster_ropes.empty());
+    }
+  }
+  EXPECT_GT(ropes, 1000);
+}
+
+// A rope never passes over a child of no width in its face's plane, which
+// may hold triangles lying in the plane: here a tree made by hand, its
+// root split at x = 4, the cell beyond that plane split at x = 4 again,
+// its child of no width holding a square in the plane. A ray from the cell
+// below the plane, starting there after a hit in it, meets the square
+// where it leaves its cell.
+TEST(KdStructure, RopesKeepChildrenOfNoWidthInTheirFacesPlane) {
+  TriangleSoup soup;
+  soup.corners.push_back({Vec3(1, 1, 1), Vec3(3, 1, 1), Vec3(1, 3, 1)});    // below x = 4
+  soup.corners.push_back({Vec3(4, 0, 0), Vec3(4, 10, 0), Vec3(4, 0, 10)});  // in x = 4
+  soup.corners.push_back({Vec3(7, 1, 1), Vec3(9, 1, 1), Vec3(7, 3, 1)});    // beyond x = 4
+  KdTree tree;
+  tree.options = quickestOptions(0);
+  tree.options.leaf_block_width = 0;
+  tree.options.leaf_cluster_size = 1;
+  tree.boxes.push_back(Bounds3(Vec3(0, 0, 0), Vec3(10, 10, 10)));
+  tree.triangle_indices = {0, 1, 2};
+  tree.nodes.resize(5);
+  tree.nodes[0].makeInner(0, 4, 2);
+  tree.nodes[1].makeLeaf({0, 1});
+  tree.nodes[2].makeInner(0, 4, 4);
+  tree.nodes[3].makeLeaf({1, 1});  // the child of no width, x from 4 to 4
+  tree.nodes[4].makeLeaf({2, 1});
+  tree.max_depth = 2;
+  addLeafClusters(tree, soup);
+  addClusterRopes(tree);
+  ASSERT_EQ(tree.cluster_nodes.size(), 5u);  // the same nodes: no subtree has one leaf with triangles
+  EXPECT_EQ(tree.cluster_ropes[1].beyond[0][1], 2u);  // not 4, the wide child beyond
+  const KdAccelerator accelerator(soup, std::move(tree));
+  auto context = accelerator.makeContext<false>();
+  Hit hit;
+  ASSERT_TRUE(accelerator.nearestHit<MollerTrumboreTest>({Vec3(1.5f, 1.5f, 5), Vec3(0, 0, -1)},
+                                                         std::numeric_limits<float>::infinity(), hit, context));
+  EXPECT_EQ(hit.triangle, 0u);
+  EXPECT_EQ(context.last_hit_node, 1u);
+  ASSERT_TRUE(accelerator.nearestHit<MollerTrumboreTest>({Vec3(2, 5, 5), Vec3(1, 0.1f, -0.5f)},
+                                                         std::numeric_limits<float>::infinity(), hit, context));
+  EXPECT_EQ(hit.triangle, 1u);
+  EXPECT_FLOAT_EQ(hit.t, 2);
 }
 
 // The leaf blocks are filled by the build's threads, each a share of the

@@ -122,7 +122,8 @@ TEST_F(KdtraceCommand, BadInputFailsWithOneLineAndNoImage) {
   for (const char* arguments : {"render --width 0", "render --accel bvh", "render --split median", "render --heatmap x y.png",
                                 "render --repeat -1", "render --accel classic --leaf-clusters 8",
                                 "render --leaf-clusters 33", "render --accel quickest --leaf-clusters 0 --packet-clusters 8",
-                                "render --packet-clusters 2", "frobnicate"}) {
+                                "render --packet-clusters 2", "render --accel quickest --leaf-clusters 0 --ropes 1",
+                                "render --ropes 2", "frobnicate"}) {
     CommandResult result = run(arguments);
     EXPECT_NE(result.exit_code, 0) << arguments;
     EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1) << result.err;
@@ -203,8 +204,8 @@ TEST_F(KdtraceCommand, RendersWithTheQuickestTree) {
 // whatever the threads, and change only when the tree does.
 TEST_F(KdtraceCommand, LeafClustersTakeSingleRaysInFewerSteps) {
   for (const char* clusters : {"0", "32"}) {
-    CommandResult result = run(std::string("render --accel quickest --test moller-trumbore --leaf-clusters ") + clusters +
-                               " --threads 2 --stats-json " + clusters + ".json");
+    CommandResult result = run(std::string("render --accel quickest --test moller-trumbore --ropes 0 --leaf-clusters ") +
+                               clusters + " --threads 2 --stats-json " + clusters + ".json");
     ASSERT_EQ(result.exit_code, 0) << result.err;
   }
   const nlohmann::json without = json("0.json"), with = json("32.json");
@@ -222,6 +223,26 @@ TEST_F(KdtraceCommand, LeafClustersTakeSingleRaysInFewerSteps) {
   EXPECT_EQ(without["cluster_nodes"], 0);
   EXPECT_GT(with["leaf_clusters"], 10);
   EXPECT_LT(with["cluster_nodes"], with["nodes"]);
+}
+
+// Ropes (the quickest preset's) take the shadow rays from the cluster of
+// their primary ray's hit: on the course's teapot the same answers, tests
+// and leaves, and the primary rays' steps, in fewer steps for the shadow
+// rays. The counts are the same whatever the threads.
+TEST_F(KdtraceCommand, RopesTakeShadowRaysInFewerSteps) {
+  for (const char* ropes : {"0", "1"}) {
+    CommandResult result = run(std::string("render --accel quickest --test moller-trumbore --threads 2 --ropes ") + ropes +
+                               " --stats-json ropes" + ropes + ".json");
+    ASSERT_EQ(result.exit_code, 0) << result.err;
+  }
+  const nlohmann::json without = json("ropes0.json"), with = json("ropes1.json");
+  EXPECT_EQ(with["accelerator"]["cluster_ropes"], true);
+  EXPECT_EQ(without["accelerator"]["cluster_ropes"], false);
+  for (const char* key : {"hits", "occluded", "intersection_tests", "leaves_visited"}) EXPECT_EQ(with[key], without[key]) << key;
+  EXPECT_EQ(with["primary_traversal_steps"], without["primary_traversal_steps"]);
+  EXPECT_EQ(without["traversal_steps"], 514491);
+  EXPECT_EQ(with["traversal_steps"], 441390);
+  EXPECT_GT(with["tree_bytes"], without["tree_bytes"]);
 }
 
 // From 2^18 triangles the bench's tree costs a block's test at half a step,
@@ -314,7 +335,7 @@ TEST_F(KdtraceCommand, HelpDocumentsEveryOption) {
                              "--leaf-size", "--max-depth", "--traversal-cost", "--intersection-cost", "--empty-bonus",
                              "--camera", "--test", "--out", "--stats-json", "--repeat", "--heatmap", "--tess",
                              "--termination-factor", "--extra-depth", "--leaf-blocks", "--binned-above",
-                             "--leaf-clusters", "--packet-clusters"})
+                             "--leaf-clusters", "--packet-clusters", "--ropes"})
     EXPECT_NE(result.out.find(option), std::string::npos) << option;
 }
 

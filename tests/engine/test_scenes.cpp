@@ -56,10 +56,11 @@ std::vector<KdTreeOptions> allKdVariants() {
   });
   binned_node.binned_above = 64;
   variants.push_back(binned_node);
-  // Leaf clusters (the bench's trees above have them, of up to 32 leaves):
-  // of one (a subtree cutting off empty space around one leaf) under fast
-  // (no blocks), of eight under the SAH with straddlers in both children
-  // (the mailbox) and under the middle split.
+  // Leaf clusters (the bench's trees above have them, of up to 32 leaves,
+  // with ropes): of one (a subtree cutting off empty space around one
+  // leaf) under fast (no blocks, no ropes), of eight with ropes under the
+  // SAH with straddlers in both children (the mailbox) and under the
+  // middle split.
   KdTreeOptions single_leaf_clusters = fastOptions();
   single_leaf_clusters.leaf_cluster_size = 1;
   variants.push_back(single_leaf_clusters);
@@ -69,13 +70,15 @@ std::vector<KdTreeOptions> allKdVariants() {
              o.bounds == ChildBounds::cell && o.traversal == Traversal::ordered;
     });
     options.leaf_cluster_size = 8;
+    options.cluster_ropes = true;
     variants.push_back(options);
   }
   // Packets searching the clusters ray by ray: of eight (and four) under
   // the bench's tree for the largest scenes, of four (not eight) with
-  // clusters of one.
+  // clusters of one, with ropes.
   variants.push_back(quickestOptions(kQuickestClusterPackets8));
   single_leaf_clusters.packet_cluster_width = 4;
+  single_leaf_clusters.cluster_ropes = true;
   variants.push_back(single_leaf_clusters);
   return variants;
 }
@@ -87,6 +90,7 @@ std::string describe(const KdTreeOptions& o) {
   if (o.binned_above > 0) name += "/binned above " + std::to_string(o.binned_above);
   if (o.leaf_cluster_size > 0) name += "/leaf clusters of " + std::to_string(o.leaf_cluster_size);
   if (o.packet_cluster_width > 0) name += "/packets of " + std::to_string(o.packet_cluster_width) + " search clusters";
+  if (o.cluster_ropes) name += "/ropes";
   return name;
 }
 

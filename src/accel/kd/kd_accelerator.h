@@ -104,7 +104,7 @@ private:
     Search<Test> search{Test::prepare(ray), t_max};
     if (tree_.options.traversal == Traversal::recursive) {
       visitRecursively<Test, AnyHit>(0, ray, search, nearest, context);
-    } else {
+    } else if (!searchFromLastHit<Test, AnyHit>(ray, search, nearest, context)) {
       visitInOrder<Test, AnyHit>(ray, search, nearest, context);
     }
     return search.found;
@@ -197,9 +197,18 @@ private:
     // Its three divisions after the scene box's test, which half of the
     // benchmark's primary rays fail.
     const AxisRay axis_ray = Tight ? AxisRay() : AxisRay(ray);
-    // Not clipped in place: the out-of-line test would take current's
-    // address, and current would then live in memory, not in registers.
-    TraversalEntry current{0, t_enter, t_exit};
+    walkInOrder<Test, AnyHit, Tight, InnerLists>({0, t_enter, t_exit}, ray, axis_ray, search, nearest, context);
+  }
+
+  // The ordered traversal of the subtree at current.node over the ray's
+  // interval there. True when an any-hit query is answered. With leaf
+  // clusters, the single rays' node (a cluster or a leaf) where a nearest
+  // hit is found becomes the context's last_hit_node. current is a copy,
+  // not clipped in place: the out-of-line box test would take its address,
+  // and it would then live in memory, not in registers.
+  template <typename Test, bool AnyHit, bool Tight, bool InnerLists, bool Counting>
+  bool walkInOrder(TraversalEntry current, const Ray& ray, const AxisRay& axis_ray, Search<Test>& search,
+                   Hit& nearest, QueryContext<Counting>& context) const {
     TraversalEntry* const stack = context.stack.data();
     // With leaf clusters single rays search the tree down to them (only
     // there is a leaf whose count has the cluster flag a cluster).
@@ -217,7 +226,7 @@ private:
         context.counter.step();
         if constexpr (InnerLists) {
           const TriangleRun run = tree_.inner_lists[current.node];
-          if (run.count > 0 && testTriangles<Test, AnyHit>(run, search, nearest, context)) return;
+          if (run.count > 0 && testTriangles<Test, AnyHit>(run, search, nearest, context)) return true;
         }
         TraversalEntry far;
         int next = Tight ? chooseByBoxes(node, current, ray, search.t_max, far)
@@ -239,23 +248,76 @@ private:
       }
       if (reached_leaf) {
         const KdNode& leaf = nodes[current.node];
+        const float t_before = search.t_max;
         if (!Tight && clustered && leaf.isCluster()) {
-          if (visitCluster<Test, AnyHit>(leaf.cluster(), axis_ray, search, nearest, context)) return;
-        } else {
+          if (visitCluster<Test, AnyHit>(leaf.cluster(), axis_ray, search, nearest, context)) return true;
+        } else if (!leaf.isEmptyLeaf()) {
+          // (An empty leaf is reached only where a walk begins: the scene's
+          // root, or a cell a rope leads to.)
           context.counter.leaf();
-          const TriangleRun run = leaf.leafTriangles();
-          if (run.count > 0 && testLeaf<Test, AnyHit>(run, search, nearest, context)) return;
+          if (testLeaf<Test, AnyHit>(leaf.leafTriangles(), search, nearest, context)) return true;
         }
+        if (!AnyHit && clustered && search.t_max != t_before) context.last_hit_node = current.node;
       }
       // The next waiting node that can still hold a nearer hit. Nodes on
       // the stack mostly come front to back, but not always (a ray in a
       // split plane visits both sides over the same interval), so each one
       // is checked rather than the first too far ending the search.
       do {
-        if (stack_size == 0) return;
+        if (stack_size == 0) return false;
         current = stack[--stack_size];
       } while (current.t_enter > search.t_max * kSlabSlack);
     }
+  }
+
+  // With ropes (cluster_ropes.h): a ray whose origin lies inside the cell
+  // of the context's last_hit_node searches from there, each cell along
+  // the ray with the ordered traversal over the ray's interval in it, then
+  // the node beyond the face it leaves by, until a cell begins beyond the
+  // nearest hit or the ray leaves the scene. False, having searched
+  // nothing, for other rays: also for a ray with a direction component
+  // zero or too small to invert, which may run in a face's plane, whose two
+  // sides the traversal from the root searches both of (and false after a
+  // cycle, below). Each cell left counts as a step.
+  template <typename Test, bool AnyHit, bool Counting>
+  bool searchFromLastHit(const Ray& ray, Search<Test>& search, Hit& nearest, QueryContext<Counting>& context) const {
+    std::uint32_t node = context.last_hit_node;
+    if (node >= tree_.cluster_ropes.size() || !tree_.cluster_ropes[node].cell.holdsStrictly(ray.origin)) return false;
+    const AxisRay axis_ray(ray);
+    for (float inverse : axis_ray.inverse_direction)
+      if (!(std::abs(inverse) < std::numeric_limits<float>::infinity())) return false;
+    float t_enter = 0;
+    // A ray meets each cell once at most, so more moves than nodes could
+    // only come of a cycle through cells of no width; the search from the
+    // root then finishes the query.
+    for (std::size_t moves = 0; moves < tree_.cluster_nodes.size(); ++moves) {
+      context.counter.step();
+      std::uint32_t beyond;
+      const float t_exit = exitFromCell(tree_.cluster_ropes[node], axis_ray, beyond);
+      const TraversalEntry cell{node, t_enter, std::min(t_exit * kSlabSlack, search.t_max)};
+      if (walkInOrder<Test, AnyHit, false, false>(cell, ray, axis_ray, search, nearest, context)) return true;
+      if (beyond == NodeRopes::kNone || t_exit > search.t_max * kSlabSlack) return true;
+      node = beyond;
+      t_enter = t_exit;
+    }
+    return false;
+  }
+
+  // Where the ray leaves the cell (by the first of its far sides), and the
+  // node beyond that face.
+  static float exitFromCell(const NodeRopes& ropes, const AxisRay& ray, std::uint32_t& beyond) {
+    float t_exit = std::numeric_limits<float>::infinity();
+    int exit_axis = 0;
+    for (int axis = 0; axis < 3; ++axis) {
+      const float far = ray.above_first[axis] ? ropes.cell.lo[axis] : ropes.cell.hi[axis];
+      const float t = (far - ray.origin[axis]) * ray.inverse_direction[axis];
+      if (t < t_exit) {
+        t_exit = t;
+        exit_axis = axis;
+      }
+    }
+    beyond = ropes.beyond[exit_axis][ray.above_first[exit_axis] ? 0 : 1];
+    return t_exit;
   }
 
   // A leaf cluster: its leaves whose boxes the ray meets, nearest first,

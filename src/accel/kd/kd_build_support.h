@@ -116,6 +116,10 @@ void addLeafBlocks(KdTree& tree, const TriangleSoup& soup);
 // triangles (below a larger subtree) a leaf cluster.
 void addLeafClusters(KdTree& tree, const TriangleSoup& soup);
 
+// The upper part's ropes (KdTree::cluster_ropes) where the options ask for
+// them (KdTreeOptions::cluster_ropes).
+void addClusterRopes(KdTree& tree);
+
 // The references' triangles, as the writer takes them.
 std::vector<std::uint32_t> trianglesOf(const std::vector<KdReference>& references);
 

@@ -27,6 +27,8 @@ void checkLeafOptions(const KdTreeOptions& options) {
                                 std::to_string(options.packet_cluster_width));
   if (options.packet_cluster_width > 0 && options.leaf_cluster_size == 0)
     throw std::invalid_argument("packets search leaf clusters only in a tree with them (leaf clusters of 1 to 32)");
+  if (options.cluster_ropes && options.leaf_cluster_size == 0)
+    throw std::invalid_argument("ropes join the cells above the leaf clusters: a tree with them (leaf clusters of 1 to 32)");
 }
 
 }  // namespace
@@ -38,6 +40,7 @@ KdTree buildKdTree(const TriangleSoup& soup, const KdTreeOptions& options) {
                                                      : buildSahTree(soup, options);
   addLeafBlocks(tree, soup);
   addLeafClusters(tree, soup);
+  addClusterRopes(tree);
   tree.build_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return tree;

@@ -61,6 +61,7 @@ KdTreeOptions quickestOptions(std::size_t triangles) {
   options.packet_cluster_width = triangles >= kQuickestClusterPackets8   ? 8
                                  : triangles >= kQuickestClusterPackets4 ? 4
                                                                          : 0;
+  options.cluster_ropes = true;
   return options;
 }
 

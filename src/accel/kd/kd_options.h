@@ -78,6 +78,13 @@ struct KdTreeOptions {
   // the caches hold. 0: none.
   unsigned packet_cluster_width = 0;
 
+  // With leaf clusters: ropes on the single rays' nodes (cluster_ropes.h),
+  // so that a single ray starting inside the scene, such as a shadow ray,
+  // starts in the cluster (or leaf) where its thread's last nearest hit was
+  // found (QueryContext::last_hit_node) when that node's cell holds its
+  // origin, and walks on from cell to neighbouring cell.
+  bool cluster_ropes = false;
+
   // SAH nodes with at least this many references find their split among
   // the boundaries of bins over the node's box (one bin for every two
   // references, at most 1024 per axis), rather than at every event (0:

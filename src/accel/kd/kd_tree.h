@@ -5,6 +5,7 @@
 // indices.
 
 #include "accel/default_init_allocator.h"
+#include "accel/kd/cluster_ropes.h"
 #include "accel/kd/kd_options.h"
 #include "accel/kd/leaf_cluster.h"
 #include "accel/kd/triangle_run.h"
@@ -89,6 +90,9 @@ struct KdTree {
   // and the clusters' boxes, each cluster's in consecutive blocks.
   std::vector<KdNode> cluster_nodes;
   std::vector<LeafBoxBlock> cluster_blocks;
+  // With ropes (KdTreeOptions::cluster_ropes): each of cluster_nodes' cell
+  // and the nodes beyond its faces.
+  std::vector<NodeRopes> cluster_ropes;
 
   // Figures of the build.
   unsigned max_depth = 0;
@@ -111,7 +115,8 @@ struct KdTree {
     return nodes.size() * sizeof(KdNode) + inner_lists.size() * sizeof(TriangleRun) +
            boxes.size() * sizeof(Bounds3) + triangle_indices.size() * sizeof(std::uint32_t) +
            blocks4.size() * sizeof(TriangleBlock4) + blocks8.size() * sizeof(TriangleBlock8) +
-           cluster_nodes.size() * sizeof(KdNode) + cluster_blocks.size() * sizeof(LeafBoxBlock);
+           cluster_nodes.size() * sizeof(KdNode) + cluster_blocks.size() * sizeof(LeafBoxBlock) +
+           cluster_ropes.size() * sizeof(NodeRopes);
   }
 };
 
