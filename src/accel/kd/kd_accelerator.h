@@ -97,14 +97,18 @@ private:
     bool found = false;
   };
 
+  // Always inlined, as the walk below: called, each cost the course
+  // teapot's single rays some 4 % (most of its rays are cheap: half miss
+  // the scene's box).
   template <typename Test, bool AnyHit, bool Counting>
-  bool query(const Ray& ray, float t_max, Hit& nearest, QueryContext<Counting>& context) const {
+  [[gnu::always_inline]] bool query(const Ray& ray, float t_max, Hit& nearest, QueryContext<Counting>& context) const {
     if (tree_.nodes.empty()) return false;
     context.mailbox.nextRay();
     Search<Test> search{Test::prepare(ray), t_max};
     if (tree_.options.traversal == Traversal::recursive) {
       visitRecursively<Test, AnyHit>(0, ray, search, nearest, context);
-    } else if (!searchFromLastHit<Test, AnyHit>(ray, search, nearest, context)) {
+    } else if (!startsInLastHitCell(ray, context) ||
+               !searchFromLastHit<Test, AnyHit>(ray, search, nearest, context)) {
       visitInOrder<Test, AnyHit>(ray, search, nearest, context);
     }
     return search.found;
@@ -207,8 +211,8 @@ private:
   // not clipped in place: the out-of-line box test would take its address,
   // and it would then live in memory, not in registers.
   template <typename Test, bool AnyHit, bool Tight, bool InnerLists, bool Counting>
-  bool walkInOrder(TraversalEntry current, const Ray& ray, const AxisRay& axis_ray, Search<Test>& search,
-                   Hit& nearest, QueryContext<Counting>& context) const {
+  [[gnu::always_inline]] bool walkInOrder(TraversalEntry current, const Ray& ray, const AxisRay& axis_ray,
+                                          Search<Test>& search, Hit& nearest, QueryContext<Counting>& context) const {
     TraversalEntry* const stack = context.stack.data();
     // With leaf clusters single rays search the tree down to them (only
     // there is a leaf whose count has the cluster flag a cluster).
@@ -270,19 +274,18 @@ private:
     }
   }
 
-  // With ropes (cluster_ropes.h): a ray whose origin lies inside the cell
-  // of the context's last_hit_node searches from there, each cell along
-  // the ray with the ordered traversal over the ray's interval in it, then
-  // the node beyond the face it leaves by, until a cell begins beyond the
-  // nearest hit or the ray leaves the scene. False, having searched
-  // nothing, for other rays: also for a ray with a direction component
-  // zero or too small to invert, which may run in a face's plane, whose two
-  // sides the traversal from the root searches both of (and false after a
-  // cycle, below). Each cell left counts as a step.
+  // With ropes (cluster_ropes.h), for a ray that startsInLastHitCell: the
+  // search from that cell, each cell along the ray with the ordered
+  // traversal over the ray's interval in it, then the node beyond the face
+  // it leaves by, until a cell begins beyond the nearest hit or the ray
+  // leaves the scene. Each cell left counts as a step. False, having
+  // searched nothing, for a ray with a direction component zero or too
+  // small to invert, which may run in a face's plane, whose two sides the
+  // traversal from the root searches both of (and false after a cycle,
+  // below).
   template <typename Test, bool AnyHit, bool Counting>
   bool searchFromLastHit(const Ray& ray, Search<Test>& search, Hit& nearest, QueryContext<Counting>& context) const {
     std::uint32_t node = context.last_hit_node;
-    if (node >= tree_.cluster_ropes.size() || !tree_.cluster_ropes[node].cell.holdsStrictly(ray.origin)) return false;
     const AxisRay axis_ray(ray);
     for (float inverse : axis_ray.inverse_direction)
       if (!(std::abs(inverse) < std::numeric_limits<float>::infinity())) return false;
@@ -301,6 +304,15 @@ private:
       t_enter = t_exit;
     }
     return false;
+  }
+
+  // Whether the ray's origin lies inside the cell of the context's
+  // last_hit_node (strictly: a ray starting on a face may meet triangles
+  // lying in it across the face), where trees with ropes search from.
+  template <bool Counting>
+  bool startsInLastHitCell(const Ray& ray, const QueryContext<Counting>& context) const {
+    const std::uint32_t node = context.last_hit_node;
+    return node < tree_.cluster_ropes.size() && tree_.cluster_ropes[node].cell.holdsStrictly(ray.origin);
   }
 
   // Where the ray leaves the cell (by the first of its far sides), and the
