@@ -14,6 +14,14 @@ namespace kdtrace {
 // split plane, nor a node that holds a hit at exactly the nearest t.
 constexpr float kSlabSlack = 1 + 4 * std::numeric_limits<float>::epsilon();
 
+// The relative slack by which a node that begins beyond the nearest hit so
+// far is still searched. A triangle test's t and a split plane's differ by
+// rounding, and a triangle hit at the same t in the node beyond the plane
+// must still be found, for ties to go to the highest index: the
+// watertight test's t for a hit on a split plane came out 12 units in the
+// last place before the plane's, beyond kSlabSlack.
+constexpr float kHitSlack = 1 + 32 * std::numeric_limits<float>::epsilon();
+
 struct Bounds3 {
   // The empty box: extending it by anything gives that thing's box.
   Vec3 lo{std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity(),

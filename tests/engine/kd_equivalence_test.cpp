@@ -146,6 +146,30 @@ TEST(KdEquivalenceBeyondTheBox, EveryVariantAnswersWithTrianglesFarAway) {
   expectSameAnswersOnRaysInto(object, scene);
 }
 
+// A tie on a split plane: a ray in the room's plane y = 3 meets two wall
+// triangles on their shared edge, on the wall z = 4, at the same t (the
+// watertight test's, some 12 units in the last place before the t where
+// the ray crosses the plane): every tree must still search the node beyond
+// the plane (kHitSlack) and, as brute force, return the higher index.
+TEST(KdEquivalenceOnAPlane, TiesOnASplitPlaneGoToTheHighestIndex) {
+  const std::vector<NamedScene> scenes = differentialScenes();
+  const NamedScene& room = *std::find_if(scenes.begin(), scenes.end(), [](const NamedScene& s) { return s.name == "room"; });
+  const Ray ray{Vec3(0x1.52e0d6p+2f, 3, 0x1.ffa298p+1f), Vec3(-0x1.a8fe26p-1f, 0, 0x1.17fddcp-1f)};
+  const float infinity = std::numeric_limits<float>::infinity();
+  BruteForce brute(room.soup);
+  auto brute_context = brute.makeContext<false>();
+  Hit expected;
+  ASSERT_TRUE(brute.nearestHit<WatertightTest>(ray, infinity, expected, brute_context));
+  for (const KdTreeOptions& options : allKdVariants()) {
+    const KdAccelerator tree(room.soup, buildKdTree(room.soup, options));
+    auto context = tree.makeContext<false>();
+    Hit hit;
+    ASSERT_TRUE(tree.nearestHit<WatertightTest>(ray, infinity, hit, context)) << describe(options);
+    EXPECT_EQ(hit.triangle, expected.triangle) << describe(options);
+    EXPECT_EQ(hit.t, expected.t) << describe(options);
+  }
+}
+
 // A ray starting at the hit of another (rays[from]), as shadow rays and
 // secondary rays do.
 struct RayFromHit {
@@ -212,33 +236,6 @@ AnswersFromHits answersFromHits(const KdAccelerator& tree, const std::vector<Ray
   return answers;
 }
 
-// Walls of a room: axis-aligned squares of two triangles each, on planes
-// where the SAH splits, and small triangles strewn between them.
-TriangleSoup room() {
-  std::mt19937 random(99);
-  TriangleSoup soup;
-  for (int axis = 0; axis < 3; ++axis) {
-    const int u = (axis + 1) % 3, v = (axis + 2) % 3;
-    for (float wall : {0.0f, 4.0f, 10.0f})
-      for (int i = 0; i < 10; ++i)
-        for (int j = 0; j < 10; ++j) {
-          Vec3 a;
-          a[axis] = wall, a[u] = static_cast<float>(i), a[v] = static_cast<float>(j);
-          Vec3 b = a, d = a;
-          b[u] += 1;
-          d[v] += 1;
-          const Vec3 c = b + (d - a);
-          soup.corners.push_back({a, b, c});
-          soup.corners.push_back({a, c, d});
-        }
-  }
-  for (int i = 0; i < 500; ++i) {
-    const Vec3 a = randomPoint(random, Bounds3(Vec3(0, 0, 0), Vec3(10, 10, 10)));
-    soup.corners.push_back({a, a + randomDirection(random) * 0.5f, a + randomDirection(random) * 0.5f});
-  }
-  return soup;
-}
-
 // With ropes a ray whose origin lies in the cell of the cluster where its
 // context's last nearest hit was found searches from there, cell after
 // cell; it must find what the search from the root finds, bit for bit, for
@@ -247,9 +244,7 @@ TriangleSoup room() {
 // walls. On the teapot the bench's tree takes fewer steps with its ropes
 // than without (so that the ropes were used).
 TEST(KdEquivalenceFromHits, RopesFindWhatTheSearchFromTheRootFinds) {
-  std::vector<NamedScene> scenes = differentialScenes();
-  scenes.push_back({"room", room()});
-  for (const NamedScene& scene : scenes) {
+  for (const NamedScene& scene : differentialScenes()) {
     const std::vector<Ray> rays = differentialRays(scene.soup, 1500, 11);
     const std::vector<RayFromHit> from_hits = raysFromHits(scene.soup, rays);
     for (TriangleTestKind kind : {TriangleTestKind::optimized, TriangleTestKind::moller_trumbore}) {

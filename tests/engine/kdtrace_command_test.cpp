@@ -212,12 +212,12 @@ TEST_F(KdtraceCommand, LeafClustersTakeSingleRaysInFewerSteps) {
   EXPECT_EQ(with["hits"], without["hits"]);
   EXPECT_EQ(with["occluded"], without["occluded"]);
   EXPECT_EQ(with["nodes"], without["nodes"]);
-  EXPECT_EQ(without["traversal_steps"], 803629);
-  EXPECT_EQ(with["traversal_steps"], 514491);
-  EXPECT_EQ(without["intersection_tests"], 1187591);
-  EXPECT_EQ(with["intersection_tests"], 1186027);
-  EXPECT_EQ(without["leaves_visited"], 51121);
-  EXPECT_EQ(with["leaves_visited"], 50952);
+  EXPECT_EQ(without["traversal_steps"], 803721);
+  EXPECT_EQ(with["traversal_steps"], 514501);
+  EXPECT_EQ(without["intersection_tests"], 1188093);
+  EXPECT_EQ(with["intersection_tests"], 1186075);
+  EXPECT_EQ(without["leaves_visited"], 51142);
+  EXPECT_EQ(with["leaves_visited"], 50955);
   EXPECT_GT(with["tree_bytes"], without["tree_bytes"]);
   EXPECT_EQ(without["leaf_clusters"], 0);
   EXPECT_EQ(without["cluster_nodes"], 0);
@@ -240,8 +240,8 @@ TEST_F(KdtraceCommand, RopesTakeShadowRaysInFewerSteps) {
   EXPECT_EQ(without["accelerator"]["cluster_ropes"], false);
   for (const char* key : {"hits", "occluded", "intersection_tests", "leaves_visited"}) EXPECT_EQ(with[key], without[key]) << key;
   EXPECT_EQ(with["primary_traversal_steps"], without["primary_traversal_steps"]);
-  EXPECT_EQ(without["traversal_steps"], 514491);
-  EXPECT_EQ(with["traversal_steps"], 441390);
+  EXPECT_EQ(without["traversal_steps"], 514501);
+  EXPECT_EQ(with["traversal_steps"], 441407);
   EXPECT_GT(with["tree_bytes"], without["tree_bytes"]);
 }
 

@@ -118,6 +118,30 @@ TriangleSoup randomSoup(std::mt19937& random, std::size_t count, const Bounds3& 
   return soup;
 }
 
+// Walls of a room: axis-aligned squares of two triangles each, on planes
+// where the SAH splits, and small triangles strewn between them.
+TriangleSoup room(std::mt19937& random) {
+  TriangleSoup soup;
+  for (int axis = 0; axis < 3; ++axis) {
+    const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+    for (float wall : {0.0f, 4.0f, 10.0f})
+      for (int i = 0; i < 10; ++i)
+        for (int j = 0; j < 10; ++j) {
+          Vec3 a;
+          a[axis] = wall, a[u] = static_cast<float>(i), a[v] = static_cast<float>(j);
+          Vec3 b = a, d = a;
+          b[u] += 1;
+          d[v] += 1;
+          const Vec3 c = b + (d - a);
+          soup.corners.push_back({a, b, c});
+          soup.corners.push_back({a, c, d});
+        }
+  }
+  TriangleSoup clutter = randomSoup(random, 500, Bounds3(Vec3(0, 0, 0), Vec3(10, 10, 10)), 0.5f);
+  soup.corners.insert(soup.corners.end(), clutter.corners.begin(), clutter.corners.end());
+  return soup;
+}
+
 }  // namespace
 
 std::vector<NamedScene> differentialScenes() {
@@ -152,6 +176,7 @@ std::vector<NamedScene> differentialScenes() {
     if (i % 10 == 5) degenerate.corners.push_back({a, Vec3(inf, 0, 0), a + Vec3(0, 0, 1)});
   }
   scenes.push_back({"degenerate", degenerate});
+  scenes.push_back({"room", room(random)});
   return scenes;
 }
 

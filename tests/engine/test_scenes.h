@@ -17,7 +17,8 @@ struct NamedScene {
 };
 
 // The teapot, a random soup, a flat scene, many identical triangles, a
-// scene around 1e6, a soup with zero-area and non-finite triangles.
+// scene around 1e6, a soup with zero-area and non-finite triangles, and a
+// room of axis-aligned walls split into squares.
 std::vector<NamedScene> differentialScenes();
 
 // Rays for a scene: from outside its box towards it, from inside it, from

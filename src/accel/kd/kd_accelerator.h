@@ -240,7 +240,7 @@ private:
         if (next == 2 && nodes[far.node].isEmptyLeaf()) next = 1;
         if (next >= 1 && nodes[current.node].isEmptyLeaf()) {
           // On to the far child, unless it begins beyond the nearest hit.
-          const bool far_waits = next == 2 && !(far.t_enter > search.t_max * kSlabSlack);
+          const bool far_waits = next == 2 && !(far.t_enter > search.t_max * kHitSlack);
           if (far_waits) current = far;
           next = far_waits ? 1 : 0;
         }
@@ -270,7 +270,7 @@ private:
       do {
         if (stack_size == 0) return false;
         current = stack[--stack_size];
-      } while (current.t_enter > search.t_max * kSlabSlack);
+      } while (current.t_enter > search.t_max * kHitSlack);
     }
   }
 
@@ -299,7 +299,7 @@ private:
       const float t_exit = exitFromCell(tree_.cluster_ropes[node], axis_ray, beyond);
       const TraversalEntry cell{node, t_enter, std::min(t_exit * kSlabSlack, search.t_max)};
       if (walkInOrder<Test, AnyHit, false, false>(cell, ray, axis_ray, search, nearest, context)) return true;
-      if (beyond == NodeRopes::kNone || t_exit > search.t_max * kSlabSlack) return true;
+      if (beyond == NodeRopes::kNone || t_exit > search.t_max * kHitSlack) return true;
       node = beyond;
       t_enter = t_exit;
     }
@@ -407,7 +407,7 @@ private:
     const std::uint32_t first = below_first ? current.node + 1 : node.aboveChild();
     const std::uint32_t second = below_first ? node.aboveChild() : current.node + 1;
     TraversalEntry a{first, 0, 0}, b{second, 0, 0};
-    const float t_end = std::min(t_max * kSlabSlack, current.t_exit);
+    const float t_end = std::min(t_max * kHitSlack, current.t_exit);
     bool hit_a = clipToBox(a, ray, current.t_enter, t_end);
     bool hit_b = clipToBox(b, ray, current.t_enter, t_end);
     if (hit_a && hit_b) {

@@ -160,7 +160,7 @@ private:
     clipToSceneBox(ray, active_lanes, t_best, t_enter, t_exit);
     std::uint32_t node = 0;
     std::size_t stack_size = 0;
-    const Lanes slack = Lanes::broadcast(kSlabSlack);
+    const Lanes slack = Lanes::broadcast(kHitSlack);
     const Lanes relative = Lanes::broadcast(4 * std::numeric_limits<float>::epsilon());
     const Lanes sign_bit = Lanes::broadcast(-0.0f);
     // Searching clusters ray by ray, packets walk the single rays' nodes
