@@ -5,7 +5,7 @@
 // outside, from inside, from split planes and with zero direction
 // components: 35 variants (24 combinations, the fast preset with either
 // bounds, trees with leaf blocks, with binned upper levels and with leaf
-// clusters) x 4 tests x 6 scenes x 3,000 rays, 2.5 million queries of each
+// clusters) x 4 tests x 7 scenes x 3,000 rays, 2.9 million queries of each
 // kind. With Möller-Trumbore's test the leaf blocks are tested a block at a
 // time, with the others one by one.
 

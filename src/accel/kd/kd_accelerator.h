@@ -97,9 +97,9 @@ private:
     bool found = false;
   };
 
-  // Always inlined, as the walk below: called, each cost the course
-  // teapot's single rays some 4 % (most of its rays are cheap: half miss
-  // the scene's box).
+  // Always inlined, as the walk below: called, the two cost single rays
+  // 2 to 4 % (most rays are cheap: half the bench's primary rays miss the
+  // scene's box).
   template <typename Test, bool AnyHit, bool Counting>
   [[gnu::always_inline]] bool query(const Ray& ray, float t_max, Hit& nearest, QueryContext<Counting>& context) const {
     if (tree_.nodes.empty()) return false;

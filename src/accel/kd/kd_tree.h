@@ -90,8 +90,8 @@ struct KdTree {
   // and the clusters' boxes, each cluster's in consecutive blocks.
   std::vector<KdNode> cluster_nodes;
   std::vector<LeafBoxBlock> cluster_blocks;
-  // With ropes (KdTreeOptions::cluster_ropes): each of cluster_nodes' cell
-  // and the nodes beyond its faces.
+  // With ropes (KdTreeOptions::cluster_ropes): for each of cluster_nodes,
+  // its cell and the nodes beyond its faces.
   std::vector<NodeRopes> cluster_ropes;
 
   // Figures of the build.
