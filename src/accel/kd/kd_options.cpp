@@ -61,6 +61,8 @@ KdTreeOptions quickestOptions(std::size_t triangles) {
   options.packet_cluster_width = triangles >= kQuickestClusterPackets8   ? 8
                                  : triangles >= kQuickestClusterPackets4 ? 4
                                                                          : 0;
+  // Ropes: single rays 0.96 to 0.98 of the time on the course's teapot,
+  // 0.98 on the 100k teapot and the dragon, 1.00 on the 1.6 M teapot.
   options.cluster_ropes = true;
   return options;
 }

@@ -139,7 +139,7 @@ constexpr std::size_t kQuickestClusterPackets8 = std::size_t(1) << 20;
 // with a larger bonus for cutting off empty space, leaves as blocks of
 // eight, a block's test costed as one step (half a step on large scenes),
 // nodes of 1024 triangles or more binned, and leaf clusters of up to 32
-// leaves.
+// leaves with ropes between the cells above them.
 KdTreeOptions quickestOptions(std::size_t triangles);
 
 std::string toString(SplitMethod);
