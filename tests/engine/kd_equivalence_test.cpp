@@ -88,12 +88,6 @@ TEST_P(KdEquivalence, EveryVariantAnswersAsBruteForce) {
   }
 }
 
-Bounds3 boxOf(const TriangleSoup& soup) {
-  Bounds3 box;
-  for (std::size_t i = 0; i < soup.size(); ++i) box.extend(soup.bounds(i));
-  return box;
-}
-
 // 4,000 rays from around the object, aimed into it, through every variant
 // with the optimised and the Möller-Trumbore test.
 void expectSameAnswersOnRaysInto(const Bounds3& object, const NamedScene& scene) {
@@ -120,7 +114,7 @@ void expectSameAnswersOnRaysInto(const Bounds3& object, const NamedScene& scene)
 // it in.
 TEST(KdEquivalenceOnAFloor, EveryVariantFindsALargeFloorThroughSmallCells) {
   NamedScene scene{"teapot on a floor", TriangleSoup(makeTeapot(10))};
-  const Bounds3 object = boxOf(scene.soup);
+  const Bounds3 object = finiteBox(scene.soup);
   const Vec3 centre = (object.lo + object.hi) * 0.5f;
   const float half = 1e6f;
   const auto floor = [&](float x, float y) { return Vec3(x, y, centre.z + 0.31f * (x - centre.x) + 0.17f * (y - centre.y)); };
@@ -137,7 +131,7 @@ TEST(KdEquivalenceOnAFloor, EveryVariantFindsALargeFloorThroughSmallCells) {
 // variant must answer as brute force.
 TEST(KdEquivalenceBeyondTheBox, EveryVariantAnswersWithTrianglesFarAway) {
   NamedScene scene{"teapot with far triangles", TriangleSoup(makeTeapot(10))};
-  const Bounds3 object = boxOf(scene.soup);
+  const Bounds3 object = finiteBox(scene.soup);
   const float far = 1e25f;
   scene.soup.corners.push_back({Vec3(far, far, far), Vec3(far, -far, far), Vec3(-far, far, far)});
   scene.soup.corners.push_back({Vec3(-far, -far, -far), Vec3(far, -far, -far), Vec3(-far, far, -far)});
@@ -153,7 +147,8 @@ TEST(KdEquivalenceBeyondTheBox, EveryVariantAnswersWithTrianglesFarAway) {
 // the plane (kHitSlack) and, as brute force, return the higher index.
 TEST(KdEquivalenceOnAPlane, TiesOnASplitPlaneGoToTheHighestIndex) {
   const std::vector<NamedScene> scenes = differentialScenes();
-  const NamedScene& room = *std::find_if(scenes.begin(), scenes.end(), [](const NamedScene& s) { return s.name == "room"; });
+  const NamedScene& room =
+      *std::find_if(scenes.begin(), scenes.end(), [](const NamedScene& s) { return s.name == "room"; });
   const Ray ray{Vec3(0x1.52e0d6p+2f, 3, 0x1.ffa298p+1f), Vec3(-0x1.a8fe26p-1f, 0, 0x1.17fddcp-1f)};
   const float infinity = std::numeric_limits<float>::infinity();
   BruteForce brute(room.soup);
@@ -186,9 +181,7 @@ std::vector<RayFromHit> raysFromHits(const TriangleSoup& soup, const std::vector
   BruteForce brute(soup);
   auto context = brute.makeContext<false>();
   std::mt19937 random(13);
-  Bounds3 box;
-  for (std::size_t i = 0; i < soup.size(); ++i)
-    if (!soup.isNonFinite(i)) box.extend(soup.bounds(i));
+  const Bounds3 box = finiteBox(soup);
   const Bounds3 around(box.lo - box.extent(), box.hi + box.extent());
   std::vector<RayFromHit> from_hits;
   for (std::size_t i = 0; i < rays.size(); ++i) {

@@ -19,9 +19,7 @@ template <int kWidth>
 std::vector<std::array<Ray, kWidth>> packets(const TriangleSoup& soup, int count, unsigned seed) {
   std::mt19937 random(seed);
   std::vector<Ray> incoherent = differentialRays(soup, std::size_t(count) * kWidth, seed);
-  Bounds3 box;
-  for (std::size_t i = 0; i < soup.size(); ++i)
-    if (!soup.isNonFinite(i)) box.extend(soup.bounds(i));
+  const Bounds3 box = finiteBox(soup);
   const Bounds3 around(box.lo - box.extent() * 0.3f, box.hi + box.extent() * 0.3f);
   std::vector<std::array<Ray, kWidth>> result;
   for (int p = 0; p < count; ++p) {

@@ -121,7 +121,8 @@ TEST_F(KdtraceCommand, BadInputFailsWithOneLineAndNoImage) {
   }
   for (const char* arguments : {"render --width 0", "render --accel bvh", "render --split median", "render --heatmap x y.png",
                                 "render --repeat -1", "render --accel classic --leaf-clusters 8",
-                                "render --leaf-clusters 33", "render --accel quickest --leaf-clusters 0 --packet-clusters 8",
+                                "render --leaf-clusters 33",
+                                "render --accel quickest --leaf-clusters 0 --packet-clusters 8",
                                 "render --packet-clusters 2", "render --accel quickest --leaf-clusters 0 --ropes 1",
                                 "render --ropes 2", "frobnicate"}) {
     CommandResult result = run(arguments);
@@ -231,14 +232,15 @@ TEST_F(KdtraceCommand, LeafClustersTakeSingleRaysInFewerSteps) {
 // rays. The counts are the same whatever the threads.
 TEST_F(KdtraceCommand, RopesTakeShadowRaysInFewerSteps) {
   for (const char* ropes : {"0", "1"}) {
-    CommandResult result = run(std::string("render --accel quickest --test moller-trumbore --threads 2 --ropes ") + ropes +
-                               " --stats-json ropes" + ropes + ".json");
+    CommandResult result = run(std::string("render --accel quickest --test moller-trumbore --threads 2 --ropes ") +
+                               ropes + " --stats-json ropes" + ropes + ".json");
     ASSERT_EQ(result.exit_code, 0) << result.err;
   }
   const nlohmann::json without = json("ropes0.json"), with = json("ropes1.json");
   EXPECT_EQ(with["accelerator"]["cluster_ropes"], true);
   EXPECT_EQ(without["accelerator"]["cluster_ropes"], false);
-  for (const char* key : {"hits", "occluded", "intersection_tests", "leaves_visited"}) EXPECT_EQ(with[key], without[key]) << key;
+  for (const char* key : {"hits", "occluded", "intersection_tests", "leaves_visited"})
+    EXPECT_EQ(with[key], without[key]) << key;
   EXPECT_EQ(with["primary_traversal_steps"], without["primary_traversal_steps"]);
   EXPECT_EQ(without["traversal_steps"], 514501);
   EXPECT_EQ(with["traversal_steps"], 441407);

@@ -94,6 +94,13 @@ std::string describe(const KdTreeOptions& o) {
   return name;
 }
 
+Bounds3 finiteBox(const TriangleSoup& soup) {
+  Bounds3 box;
+  for (std::size_t i = 0; i < soup.size(); ++i)
+    if (!soup.isNonFinite(i)) box.extend(soup.bounds(i));
+  return box;
+}
+
 Vec3 randomPoint(std::mt19937& random, const Bounds3& box) {
   Vec3 p;
   for (int axis = 0; axis < 3; ++axis)
@@ -182,9 +189,7 @@ std::vector<NamedScene> differentialScenes() {
 
 std::vector<Ray> differentialRays(const TriangleSoup& soup, std::size_t count, unsigned seed) {
   std::mt19937 random(seed);
-  Bounds3 box;
-  for (std::size_t i = 0; i < soup.size(); ++i)
-    if (!soup.isNonFinite(i)) box.extend(soup.bounds(i));
+  const Bounds3 box = finiteBox(soup);
   const Vec3 margin = box.extent() * 0.5f + Vec3(1, 1, 1);
   const Bounds3 around(box.lo - margin, box.hi + margin);
   std::vector<Ray> rays;

@@ -31,6 +31,9 @@ std::vector<Ray> differentialRays(const TriangleSoup& soup, std::size_t count, u
 std::vector<KdTreeOptions> allKdVariants();
 std::string describe(const KdTreeOptions& options);
 
+// The box of the soup's triangles with finite corners (the others stay out
+// of every tree).
+Bounds3 finiteBox(const TriangleSoup& soup);
 Vec3 randomPoint(std::mt19937& random, const Bounds3& box);
 Vec3 randomDirection(std::mt19937& random);
 

@@ -17,7 +17,8 @@ public:
     NodeRopes& ropes = tree_.cluster_ropes[node];
     ropes.cell = cell;
     for (int axis = 0; axis < 3; ++axis)
-      for (int side = 0; side < 2; ++side) ropes.beyond[axis][side] = tighten(parent.beyond[axis][side], cell, axis, side);
+      for (int side = 0; side < 2; ++side)
+        ropes.beyond[axis][side] = tighten(parent.beyond[axis][side], cell, axis, side);
     const KdNode& n = tree_.cluster_nodes[node];
     if (n.isLeaf()) return;
     const int axis = n.axis();
@@ -39,14 +40,14 @@ private:
   // plane: the traversal from the node visits both sides of such a plane).
   std::uint32_t tighten(std::uint32_t rope, const Bounds3& cell, int axis, int side) const {
     if (rope == NodeRopes::kNone) return rope;
+    const float face = side == 1 ? cell.hi[axis] : cell.lo[axis];
     while (!tree_.cluster_nodes[rope].isLeaf()) {
       const KdNode& n = tree_.cluster_nodes[rope];
       const int split_axis = n.axis();
       const std::uint32_t below = rope + 1, above = n.aboveChild();
-      const float face = side == 1 ? cell.hi[axis] : cell.lo[axis];
       if (split_axis == axis && n.split == face)
         break;
-      if (split_axis == axis)
+      else if (split_axis == axis)
         rope = n.split > face ? below : above;
       else if (cell.hi[split_axis] < n.split)
         rope = below;

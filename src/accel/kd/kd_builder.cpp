@@ -28,7 +28,8 @@ void checkLeafOptions(const KdTreeOptions& options) {
   if (options.packet_cluster_width > 0 && options.leaf_cluster_size == 0)
     throw std::invalid_argument("packets search leaf clusters only in a tree with them (leaf clusters of 1 to 32)");
   if (options.cluster_ropes && options.leaf_cluster_size == 0)
-    throw std::invalid_argument("ropes join the cells above the leaf clusters: a tree with them (leaf clusters of 1 to 32)");
+    throw std::invalid_argument(
+        "ropes join the cells above the leaf clusters: a tree with them (leaf clusters of 1 to 32)");
 }
 
 }  // namespace
