@@ -20,6 +20,14 @@ struct TraceCounts {
     leaves_visited += o.leaves_visited;
     return *this;
   }
+
+  TraceCounts& operator-=(const TraceCounts& o) {
+    intersection_tests -= o.intersection_tests;
+    intersections_found -= o.intersections_found;
+    traversal_steps -= o.traversal_steps;
+    leaves_visited -= o.leaves_visited;
+    return *this;
+  }
 };
 
 template <bool Enabled>

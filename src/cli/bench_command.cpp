@@ -7,6 +7,7 @@
 #include "bench/engine_packet_worker.h"
 #include "bench/engine_queries.h"
 #include "bench/parallel_tracer.h"
+#include "bench/ray_kinds.h"
 #include "cli/accelerator_options.h"
 #include "cli/commands.h"
 #include "cli/median.h"
@@ -57,6 +58,7 @@ struct BenchArguments {
   AcceleratorArguments accelerator = quickestTree();
   AcceleratorChoice choice;  // from accelerator, once parsed (for a scene of no triangles)
   std::string versus;        // k-d tree options of a second tree to compare with the first
+  bool by_kind = false;      // each kind of single ray timed apart instead
   AcceleratorArguments versus_accelerator;  // accelerator with versus applied, once parsed
 };
 
@@ -412,13 +414,9 @@ void versusStudy(const BenchArguments& a) {
   }
 }
 
-void run(const BenchArguments& a) {
-  if (!a.scaling.empty()) return scalingStudy(a);
-  if (!a.versus.empty()) return versusStudy(a);
-#ifndef KDTRACE_HAVE_EMBREE
-  if (!contains(a.systems, "kdtrace"))
-    throw std::invalid_argument("bench: --systems embree, but kdtrace was built without Embree (scripts/bench installs it)");
-#endif
+// The figures' setting: the machine, the runs, the tree and test, and
+// Embree's version (null without it).
+nlohmann::ordered_json benchHeader(const BenchArguments& a) {
   nlohmann::ordered_json all;
   all["cpu"] = cpuName();
   all["cores"] = std::thread::hardware_concurrency();
@@ -431,6 +429,151 @@ void run(const BenchArguments& a) {
   all["embree"] = nullptr;
   std::cerr << "bench: built without Embree (install libembree-dev and rebuild): the engine alone\n";
 #endif
+  return all;
+}
+
+// One set of rays timed in --by-kind: the primary rays, and whether each
+// one's shadow ray is traced after it.
+struct RaySet {
+  const std::vector<Ray>* rays;
+  bool shadows;
+};
+
+// A set's median seconds for kdtrace and Embree, and kdtrace's counts.
+struct SetFigures {
+  double kdtrace = 0, embree = 0;
+  TraceCounts counts;
+
+  SetFigures& operator-=(const SetFigures& o) {
+    kdtrace -= o.kdtrace;
+    embree -= o.embree;
+    counts -= o.counts;
+    return *this;
+  }
+};
+
+// Each set's figures: kdtrace's queries and Embree's (where given) traced
+// in turns, set after set, runs times; then the counts from kdtrace's
+// counting queries.
+template <typename Queries, typename CountingQueries, typename Comparator>
+std::vector<SetFigures> measureSets(const std::vector<RaySet>& sets, const CourseLighting& lighting, int runs,
+                                    Queries& kdtrace, CountingQueries& counting, Comparator* embree) {
+  std::vector<std::vector<double>> kdtrace_times(sets.size()), embree_times(sets.size());
+  for (int run = 0; run < runs; ++run) {
+    for (std::size_t k = 0; k < sets.size(); ++k) {
+      kdtrace_times[k].push_back(traceKind(kdtrace, *sets[k].rays, lighting, sets[k].shadows));
+      if (embree) embree_times[k].push_back(traceKind(*embree, *sets[k].rays, lighting, sets[k].shadows));
+    }
+  }
+  std::vector<SetFigures> figures(sets.size());
+  for (std::size_t k = 0; k < sets.size(); ++k) {
+    figures[k].kdtrace = median(kdtrace_times[k]);
+    if (embree) figures[k].embree = median(embree_times[k]);
+    const TraceCounts before = counting.counts();
+    traceKind(counting, *sets[k].rays, lighting, sets[k].shadows);
+    figures[k].counts = counting.counts();
+    figures[k].counts -= before;
+  }
+  return figures;
+}
+
+// A kind's row: its figures per ray.
+nlohmann::ordered_json kindRow(const char* kind, std::size_t rays, const SetFigures& f, bool compared) {
+  const double n = rays > 0 ? double(rays) : 1;
+  nlohmann::ordered_json j;
+  j["kind"] = kind;
+  j["rays"] = rays;
+  j["kdtrace_ns"] = f.kdtrace / n * 1e9;
+  if (compared) j["embree_ns"] = f.embree / n * 1e9;
+  j["steps"] = double(f.counts.traversal_steps) / n;
+  j["leaves"] = double(f.counts.leaves_visited) / n;
+  j["tests"] = double(f.counts.intersection_tests) / n;
+  return j;
+}
+
+// --by-kind: a scene's image of single rays split by kind (ray_kinds.h),
+// each kind traced apart, kdtrace and Embree taking turns, one thread:
+// where each system's time goes. A kind of shadow ray is timed as the
+// pairs of primary and shadow ray, less the same primaries alone.
+nlohmann::ordered_json kindsOfScene(const BenchScene& scene, const BenchArguments& a) {
+  const auto [camera, lighting] = viewOf(scene);
+  const TriangleSoup soup(scene.mesh);
+  std::cerr << "bench: " << scene.name << ", " << scene.mesh.triangles.size() << " triangles: building\n";
+  const KdAccelerator engine(soup, buildKdTree(soup, treeOptions(a, soup.size())));
+#ifdef KDTRACE_HAVE_EMBREE
+  const EmbreeScene embree_scene(scene.mesh, 1);
+  EmbreeSingleQueries embree_queries(embree_scene);
+  EmbreeSingleQueries* embree = contains(a.systems, "embree") ? &embree_queries : nullptr;
+#else
+  EngineQueries<KdAccelerator>* embree = nullptr;  // no comparator
+#endif
+  nlohmann::ordered_json result;
+  result["scene"] = scene.name;
+  result["triangles"] = scene.mesh.triangles.size();
+  withEngineTest(a.test, [&](auto test) {
+    EngineQueries<KdAccelerator, decltype(test)> queries(engine);
+    EngineQueries<KdAccelerator, decltype(test), true> counting(engine);
+    const RayKinds rays = classifyRays(camera, lighting, scene.size, engine.tree().boxes[0], queries);
+    std::vector<SetFigures> f = measureSets({{&rays.missing_box, false},
+                                             {&rays.missing_inside, false},
+                                             {&rays.hitting, false},
+                                             {&rays.lit, false},
+                                             {&rays.lit, true},
+                                             {&rays.shadowed, false},
+                                             {&rays.shadowed, true}},
+                                            lighting, a.runs, queries, counting, embree);
+    f[4] -= f[3];
+    f[6] -= f[5];
+    const bool compared = embree != nullptr;
+    result["kinds"] = {kindRow("primary, misses the box", rays.missing_box.size(), f[0], compared),
+                       kindRow("primary, misses inside it", rays.missing_inside.size(), f[1], compared),
+                       kindRow("primary, hits", rays.hitting.size(), f[2], compared),
+                       kindRow("shadow, reaches the light", rays.lit.size(), f[4], compared),
+                       kindRow("shadow, occluded", rays.shadowed.size(), f[6], compared)};
+  });
+  return result;
+}
+
+void printKinds(const nlohmann::ordered_json& s) {
+  std::printf("\n%s: %s triangles\n", s["scene"].get<std::string>().c_str(),
+              std::to_string(s["triangles"].get<std::size_t>()).c_str());
+  std::printf("  %-26s %7s %11s %11s %9s %8s %7s %7s\n", "kind", "rays", "kdtrace ns", "embree ns", "/ embree",
+              "steps", "leaves", "tests");
+  for (const auto& k : s["kinds"]) {
+    const double kdtrace = k["kdtrace_ns"].get<double>();
+    char embree[16] = "-", ratio[16] = "-";
+    if (k.contains("embree_ns") && k["embree_ns"].get<double>() > 0) {
+      std::snprintf(embree, sizeof embree, "%.1f", k["embree_ns"].get<double>());
+      std::snprintf(ratio, sizeof ratio, "%.2f", kdtrace / k["embree_ns"].get<double>());
+    }
+    std::printf("  %-26s %7zu %11.1f %11s %9s %8.2f %7.2f %7.2f\n", k["kind"].get<std::string>().c_str(),
+                k["rays"].get<std::size_t>(), kdtrace, embree, ratio, k["steps"].get<double>(),
+                k["leaves"].get<double>(), k["tests"].get<double>());
+  }
+}
+
+void kindsStudy(const BenchArguments& a) {
+  std::printf("kdtrace bench --by-kind on %s; medians of %d runs, one thread, kdtrace %s, test %s; per ray\n",
+              cpuName().c_str(), a.runs, a.choice.name.c_str(), a.test.c_str());
+  nlohmann::ordered_json all = benchHeader(a);
+  for (const std::string& name : a.scenes) {
+    nlohmann::ordered_json scene = kindsOfScene(loadBenchScene(name, a), a);
+    printKinds(scene);
+    std::fflush(stdout);
+    all["scenes"].push_back(scene);
+  }
+  if (!a.json.empty()) writeFileAtomically(a.json, all.dump(2) + "\n");
+}
+
+void run(const BenchArguments& a) {
+  if (!a.scaling.empty()) return scalingStudy(a);
+  if (!a.versus.empty()) return versusStudy(a);
+  if (a.by_kind) return kindsStudy(a);
+#ifndef KDTRACE_HAVE_EMBREE
+  if (!contains(a.systems, "kdtrace"))
+    throw std::invalid_argument("bench: --systems embree, but kdtrace was built without Embree (scripts/bench installs it)");
+#endif
+  nlohmann::ordered_json all = benchHeader(a);
   // The configuration of a scene of no triangles: a preset whose costs
   // depend on the scene's size gives each scene's cost in its heading.
   std::printf("kdtrace bench on %s, %u cores; medians of %d runs; kdtrace %s, test %s: %s\n",
@@ -485,6 +628,10 @@ void addBenchCommand(CLI::App& app) {
   command->add_option("--versus", a->versus,
                       "instead: compare the bench's tree with one of these k-d tree options applied on top (one "
                       "string, e.g. \"--intersection-cost 0.5\"), image by image in turns, one thread");
+  command->add_flag("--by-kind", a->by_kind,
+                    "instead: the single rays of each image split by kind (primary rays missing the scene's box, "
+                    "missing inside it, hitting; shadow rays reaching the light, occluded), each kind timed apart, "
+                    "one thread, with kdtrace's steps, leaves and tests per ray");
   command->add_option("--test", a->test,
                       "the engine's ray/triangle test: moller-trumbore (the one the leaf blocks use) or optimized "
                       "(the course's)")
@@ -493,8 +640,8 @@ void addBenchCommand(CLI::App& app) {
   addAcceleratorOptions(*command, a->accelerator);
   setAction(command, [a] {
     a->choice = finishChoice(a->accelerator);
-    if (!a->versus.empty() && !a->scaling.empty())
-      throw std::invalid_argument("bench: --scaling and --versus are two studies; give one");
+    if (int(!a->versus.empty()) + int(!a->scaling.empty()) + int(a->by_kind) > 1)
+      throw std::invalid_argument("bench: --scaling, --versus and --by-kind are three studies; give one");
     if (!a->versus.empty()) parseVersus(*a);
     if (a->choice.isBruteForce()) throw std::invalid_argument("bench: --accel brute is not a k-d tree; use classic, fast, quickest or kd");
     run(*a);

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <regex>
 
@@ -279,7 +280,51 @@ TEST_F(KdtraceCommand, BenchComparesTwoTreesImageByImage) {
   EXPECT_NE(bad.err.find("--versus \"--leaf-blocks 5\""), std::string::npos) << bad.err;
   CommandResult both = run("bench --versus \"--intersection-cost 2\" --scaling s.csv");
   EXPECT_NE(both.exit_code, 0);
-  EXPECT_NE(both.err.find("--scaling and --versus"), std::string::npos) << both.err;
+  EXPECT_NE(both.err.find("are three studies"), std::string::npos) << both.err;
+}
+
+// --by-kind splits the bench's image of single rays by kind and traces
+// each kind apart: the kinds add up to the image, every pixel's primary ray
+// and a shadow ray per hit, and kdtrace's counts over the kinds to the
+// counts of the same image rendered with the same tree (the shadow rays
+// traced right after their primaries, starting by their ropes as there).
+TEST_F(KdtraceCommand, BenchByKindSplitsTheImagesRays) {
+  CommandResult result = run("bench --scenes teapot --runs 1 --by-kind --json kinds.json");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_NE(result.out.find("primary, misses inside it"), std::string::npos) << result.out;
+  const nlohmann::json bench = json("kinds.json");
+  const nlohmann::json& kinds = bench["scenes"][0]["kinds"];
+  const char* names[] = {"primary, misses the box", "primary, misses inside it", "primary, hits",
+                         "shadow, reaches the light", "shadow, occluded"};
+  ASSERT_EQ(kinds.size(), 5u);
+  std::uint64_t rays[5];
+  double steps = 0, tests = 0, leaves = 0, primary_steps = 0, primary_tests = 0;
+  for (std::size_t k = 0; k < 5; ++k) {
+    EXPECT_EQ(kinds[k]["kind"], names[k]);
+    rays[k] = kinds[k]["rays"].get<std::uint64_t>();
+    const double n = double(rays[k]);
+    steps += kinds[k]["steps"].get<double>() * n;
+    tests += kinds[k]["tests"].get<double>() * n;
+    leaves += kinds[k]["leaves"].get<double>() * n;
+    if (k == 2) primary_steps = steps, primary_tests = tests;  // the three primary kinds
+    if (k < 3) EXPECT_GT(kinds[k]["kdtrace_ns"].get<double>(), 0) << names[k];
+    EXPECT_EQ(kinds[k].contains("embree_ns"), !bench["embree"].is_null()) << names[k];
+  }
+  EXPECT_EQ(rays[0] + rays[1] + rays[2], 256u * 256u);
+  EXPECT_EQ(rays[3] + rays[4], rays[2]);
+  // A ray that misses the scene's box is answered by the box alone.
+  EXPECT_EQ(kinds[0]["steps"].get<double>(), 0);
+  EXPECT_EQ(kinds[0]["tests"].get<double>(), 0);
+
+  ASSERT_EQ(run("render --accel quickest --test moller-trumbore --stats-json s.json").exit_code, 0);
+  const nlohmann::json image = json("s.json");
+  EXPECT_EQ(rays[2], image["hits"].get<std::uint64_t>());
+  EXPECT_EQ(rays[4], image["occluded"].get<std::uint64_t>());
+  EXPECT_DOUBLE_EQ(std::round(primary_steps), image["primary_traversal_steps"].get<double>());
+  EXPECT_DOUBLE_EQ(std::round(primary_tests), image["primary_intersection_tests"].get<double>());
+  EXPECT_DOUBLE_EQ(std::round(steps), image["traversal_steps"].get<double>());
+  EXPECT_DOUBLE_EQ(std::round(tests), image["intersection_tests"].get<double>());
+  EXPECT_DOUBLE_EQ(std::round(leaves), image["leaves_visited"].get<double>());
 }
 
 // --systems and --modes choose what is measured: one system's one kind of

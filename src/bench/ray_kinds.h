@@ -1,0 +1,70 @@
+#pragma once
+// The benchmark's image of single rays split by kind (kdtrace bench
+// --by-kind), so that a system's time can be laid to the rays that cost
+// it: primary rays that miss the scene's box, that enter it and miss, that
+// hit; and the shadow rays of the hits, unoccluded or occluded. A shadow
+// ray is traced right after its primary ray, as in the image (a tree with
+// ropes starts it where the primary's hit was found); its time is the
+// pair's less the primary's.
+
+#include "geometry/bounds3.h"
+#include "render/camera.h"
+#include "render/course_shading.h"
+#include "render/tile_pool.h"
+
+#include <chrono>
+#include <cstddef>
+#include <limits>
+#include <vector>
+
+namespace kdtrace {
+
+// The primary rays of each kind, each kind in the image's order (the tiles'
+// order, a tile's pixels column by column, as the bench's workers take
+// them).
+struct RayKinds {
+  std::vector<Ray> missing_box, missing_inside, hitting;
+  // Of the hitting rays, those whose shadow ray reaches the light, and
+  // those whose shadow ray is occluded.
+  std::vector<Ray> lit, shadowed;
+};
+
+// The kinds as queries (anything with nearest(ray, hit) and occluded(ray,
+// t_max)) answer them.
+template <typename Queries>
+RayKinds classifyRays(const Camera& camera, const CourseLighting& lighting, int size, const Bounds3& scene_box,
+                      Queries& queries) {
+  RayKinds kinds;
+  for (const Tile& tile : imageTiles(size, size)) {
+    for (int x = tile.x0; x < tile.x1; ++x) {
+      for (int y = tile.y0; y < tile.y1; ++y) {
+        const Ray ray = camera.primaryRay(x, y);
+        float t_enter, t_exit;
+        Hit hit;
+        if (!scene_box.intersect(ray, std::numeric_limits<float>::infinity(), t_enter, t_exit)) {
+          kinds.missing_box.push_back(ray);
+        } else if (!queries.nearest(ray, hit)) {
+          kinds.missing_inside.push_back(ray);
+        } else {
+          kinds.hitting.push_back(ray);
+          (queries.occluded(lighting.shadowRay(ray, hit), 1.0f) ? kinds.shadowed : kinds.lit).push_back(ray);
+        }
+      }
+    }
+  }
+  return kinds;
+}
+
+// Seconds to trace the rays' nearest hits and, with shadows, each hit's
+// shadow ray right after it.
+template <typename Queries>
+double traceKind(Queries& queries, const std::vector<Ray>& rays, const CourseLighting& lighting, bool shadows) {
+  const auto start = std::chrono::steady_clock::now();
+  for (const Ray& ray : rays) {
+    Hit hit;
+    if (queries.nearest(ray, hit) && shadows) queries.occluded(lighting.shadowRay(ray, hit), 1.0f);
+  }
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace kdtrace
