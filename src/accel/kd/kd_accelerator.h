@@ -51,16 +51,20 @@ public:
 
   // One leaf cluster's search for a ray whose search so far found `found`
   // and the nearest hit at t_max (KdTreeOptions::packet_cluster_width:
-  // a packet's rays each search the clusters it reaches). True when an
-  // any-hit query is answered. The mailbox starts afresh: the ray's marks
+  // a packet's rays each search the clusters it reaches), given the ray's
+  // inverse direction (1 / direction, as the packet's lanes hold it: its
+  // three divisions had cost the packets of the 1.6 M teapot and the
+  // dragon about 1 %). True when an any-hit query is answered. The mailbox
+  // starts afresh: the ray's marks
   // from clusters before are gone (the packet's other rays had it), so that
   // a triangle met in an earlier cluster is tested again, to the same t.
   template <typename Test, bool AnyHit, bool Counting>
-  bool searchCluster(LeafClusterRun cluster, const Ray& ray, float& t_max, bool& found, Hit& nearest,
-                     QueryContext<Counting>& context) const {
+  bool searchCluster(LeafClusterRun cluster, const Ray& ray, const float (&inverse_direction)[3], float& t_max,
+                     bool& found, Hit& nearest, QueryContext<Counting>& context) const {
     context.mailbox.nextRay();
     Search<Test> search{Test::prepare(ray), t_max, found};
-    const bool answered = visitCluster<Test, AnyHit>(cluster, AxisRay(ray), search, nearest, context);
+    const bool answered =
+        visitCluster<Test, AnyHit>(cluster, AxisRay(ray, inverse_direction), search, nearest, context);
     t_max = search.t_max;
     found = search.found;
     return answered;
@@ -80,6 +84,15 @@ private:
     bool above_first[3];
 
     AxisRay() = default;  // for tight boxes, whose traversal reads none of it
+    // With the inverse direction already worked out (a packet's lanes hold
+    // it, by the same division).
+    AxisRay(const Ray& ray, const float (&inverse)[3]) {
+      for (int axis = 0; axis < 3; ++axis) {
+        origin[axis] = ray.origin[axis];
+        inverse_direction[axis] = inverse[axis];
+        above_first[axis] = std::signbit(ray.direction[axis]);
+      }
+    }
     explicit AxisRay(const Ray& ray) {
       for (int axis = 0; axis < 3; ++axis) {
         origin[axis] = ray.origin[axis];

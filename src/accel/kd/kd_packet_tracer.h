@@ -203,7 +203,7 @@ private:
         descend = descend && live.mask() != 0;
       }
       if (descend && search_clusters && nodes[node].isCluster())
-        searchCluster<AnyHit>(nodes[node].cluster(), rays, live, t_best, found, hits);
+        searchCluster<AnyHit>(nodes[node].cluster(), rays, inverse, live, t_best, found, hits);
       else if (descend)
         testLeaf<AnyHit>(nodes[node].leafTriangles(), rays, ray, live, t_best, found, hits);
       // The next waiting node with a lane that can still find a nearer hit
@@ -256,10 +256,14 @@ private:
 
   // Each live ray through a leaf cluster, as a single ray searches it.
   template <bool AnyHit>
-  void searchCluster(LeafClusterRun cluster, const std::array<Ray, kWidth>& rays, Lanes& live, Lanes& t_best,
-                     std::array<bool, kWidth>& found, std::array<Hit, kWidth>& hits) {
+  void searchCluster(LeafClusterRun cluster, const std::array<Ray, kWidth>& rays, const Lanes (&inverse)[3],
+                     Lanes& live, Lanes& t_best, std::array<bool, kWidth>& found, std::array<Hit, kWidth>& hits) {
+    alignas(32) float lane_inverse[3][kWidth];
+    for (int axis = 0; axis < 3; ++axis) inverse[axis].store(lane_inverse[axis]);
     forEachLiveRay<AnyHit>(live, t_best, [&](int i, float& best) {
-      return accelerator_.searchCluster<Test, AnyHit>(cluster, rays[i], best, found[i], hits[i], context_);
+      const float ray_inverse[3] = {lane_inverse[0][i], lane_inverse[1][i], lane_inverse[2][i]};
+      return accelerator_.searchCluster<Test, AnyHit>(cluster, rays[i], ray_inverse, best, found[i], hits[i],
+                                                      context_);
     });
   }
 
