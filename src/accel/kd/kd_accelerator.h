@@ -19,6 +19,7 @@
 #include "geometry/moller_trumbore_test.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <type_traits>
@@ -59,8 +60,8 @@ public:
   // from clusters before are gone (the packet's other rays had it), so that
   // a triangle met in an earlier cluster is tested again, to the same t.
   template <typename Test, bool AnyHit, bool Counting>
-  bool searchCluster(LeafClusterRun cluster, const Ray& ray, const float (&inverse_direction)[3], float& t_max,
-                     bool& found, Hit& nearest, QueryContext<Counting>& context) const {
+  bool searchCluster(LeafClusterRun cluster, const Ray& ray, const std::array<float, 3>& inverse_direction,
+                     float& t_max, bool& found, Hit& nearest, QueryContext<Counting>& context) const {
     context.mailbox.nextRay();
     Search<Test> search{Test::prepare(ray), t_max, found};
     const bool answered =
@@ -84,19 +85,14 @@ private:
     bool above_first[3];
 
     AxisRay() = default;  // for tight boxes, whose traversal reads none of it
+    explicit AxisRay(const Ray& ray)
+        : AxisRay(ray, {1 / ray.direction.x, 1 / ray.direction.y, 1 / ray.direction.z}) {}
     // With the inverse direction already worked out (a packet's lanes hold
     // it, by the same division).
-    AxisRay(const Ray& ray, const float (&inverse)[3]) {
+    AxisRay(const Ray& ray, const std::array<float, 3>& inverse) {
       for (int axis = 0; axis < 3; ++axis) {
         origin[axis] = ray.origin[axis];
         inverse_direction[axis] = inverse[axis];
-        above_first[axis] = std::signbit(ray.direction[axis]);
-      }
-    }
-    explicit AxisRay(const Ray& ray) {
-      for (int axis = 0; axis < 3; ++axis) {
-        origin[axis] = ray.origin[axis];
-        inverse_direction[axis] = 1 / ray.direction[axis];
         above_first[axis] = std::signbit(ray.direction[axis]);
       }
     }

@@ -261,9 +261,9 @@ private:
     alignas(32) float lane_inverse[3][kWidth];
     for (int axis = 0; axis < 3; ++axis) inverse[axis].store(lane_inverse[axis]);
     forEachLiveRay<AnyHit>(live, t_best, [&](int i, float& best) {
-      const float ray_inverse[3] = {lane_inverse[0][i], lane_inverse[1][i], lane_inverse[2][i]};
-      return accelerator_.searchCluster<Test, AnyHit>(cluster, rays[i], ray_inverse, best, found[i], hits[i],
-                                                      context_);
+      return accelerator_.searchCluster<Test, AnyHit>(
+          cluster, rays[i], {lane_inverse[0][i], lane_inverse[1][i], lane_inverse[2][i]}, best, found[i], hits[i],
+          context_);
     });
   }
 
