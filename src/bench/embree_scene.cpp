@@ -122,38 +122,39 @@ void setLane(Rays& rays, int i, const Ray& ray, float t_max) {
 template <int Width>
 void EmbreePacketWorker<Width>::traceTile(const Tile& tile, const Camera& camera, const CourseLighting& lighting,
                                           ImageCounts& counts) {
+  forEachPacket<Width>(tile, camera,
+                       [&](const PixelPacket<Width>& packet) { tracePacket(packet, lighting, true, counts); });
+}
+
+template <int Width>
+void EmbreePacketWorker<Width>::tracePacket(const PixelPacket<Width>& packet, const CourseLighting& lighting,
+                                            bool shadows, ImageCounts& counts) {
   using Packet = EmbreePacket<Width>;
-  using Block = PacketBlock<Width>;
-  for (int x0 = tile.x0; x0 < tile.x1; x0 += Block::kColumns) {
-    for (int y0 = tile.y0; y0 < tile.y1; y0 += Block::kRows) {
-      alignas(32) int valid[Width];
-      alignas(32) typename Packet::RayHit primary;
-      Ray rays[Width];
-      for (int i = 0; i < Width; ++i) {
-        int x, y;
-        valid[i] = Block::pixel(tile, x0, y0, i, x, y) ? -1 : 0;
-        rays[i] = camera.primaryRay(x, y);
-        setLane(primary.ray, i, rays[i], std::numeric_limits<float>::infinity());
-        primary.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-      }
-      RTCIntersectContext context;
-      rtcInitIntersectContext(&context);
-      Packet::intersect(valid, scene_, &context, &primary);
-      alignas(32) int shadow_valid[Width];
-      alignas(32) typename Packet::Rays shadow;
-      for (int i = 0; i < Width; ++i) {
-        bool hit = valid[i] && primary.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
-        shadow_valid[i] = hit ? -1 : 0;
-        counts.hits += hit;
-        Hit h;
-        h.t = hit ? primary.ray.tfar[i] : 0;
-        setLane(shadow, i, lighting.shadowRay(rays[i], h), 1.0f);
-      }
-      rtcInitIntersectContext(&context);
-      Packet::occluded(shadow_valid, scene_, &context, &shadow);
-      for (int i = 0; i < Width; ++i) counts.occluded += shadow_valid[i] && shadow.tfar[i] < 0;
-    }
+  alignas(32) int valid[Width];
+  alignas(32) typename Packet::RayHit primary;
+  for (int i = 0; i < Width; ++i) {
+    valid[i] = packet.active[i] ? -1 : 0;
+    setLane(primary.ray, i, packet.rays[i], std::numeric_limits<float>::infinity());
+    primary.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
   }
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  Packet::intersect(valid, scene_, &context, &primary);
+  alignas(32) int shadow_valid[Width];
+  alignas(32) typename Packet::Rays shadow;
+  for (int i = 0; i < Width; ++i) {
+    shadow_valid[i] = valid[i] && primary.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID ? -1 : 0;
+    counts.hits += shadow_valid[i] != 0;
+  }
+  if (!shadows) return;
+  for (int i = 0; i < Width; ++i) {
+    Hit h;
+    h.t = shadow_valid[i] ? primary.ray.tfar[i] : 0;
+    setLane(shadow, i, lighting.shadowRay(packet.rays[i], h), 1.0f);
+  }
+  rtcInitIntersectContext(&context);
+  Packet::occluded(shadow_valid, scene_, &context, &shadow);
+  for (int i = 0; i < Width; ++i) counts.occluded += shadow_valid[i] && shadow.tfar[i] < 0;
 }
 
 template class EmbreePacketWorker<4>;

@@ -44,6 +44,9 @@ class EmbreePacketWorker {
 public:
   explicit EmbreePacketWorker(const EmbreeScene& scene) : scene_(scene.scene()) {}
   void traceTile(const Tile& tile, const Camera& camera, const CourseLighting& lighting, ImageCounts& counts);
+  // The packet's nearest hits and, with shadows, its hits' shadow rays.
+  void tracePacket(const PixelPacket<Width>& packet, const CourseLighting& lighting, bool shadows,
+                   ImageCounts& counts);
 
 private:
   RTCScene scene_;

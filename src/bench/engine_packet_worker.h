@@ -14,30 +14,32 @@ public:
   explicit EnginePacketWorker(const KdAccelerator& accelerator) : tracer_(accelerator) {}
 
   void traceTile(const Tile& tile, const Camera& camera, const CourseLighting& lighting, ImageCounts& counts) {
+    forEachPacket<Lanes::kWidth>(tile, camera, [&](const PixelPacket<Lanes::kWidth>& packet) {
+      tracePacket(packet, lighting, true, counts);
+    });
+  }
+
+  // The packet's nearest hits and, with shadows, its hits' shadow rays as a
+  // packet again.
+  void tracePacket(const PixelPacket<Lanes::kWidth>& packet, const CourseLighting& lighting, bool shadows,
+                   ImageCounts& counts) {
     constexpr int kWidth = Lanes::kWidth;
-    using Block = PacketBlock<kWidth>;
-    for (int x0 = tile.x0; x0 < tile.x1; x0 += Block::kColumns) {
-      for (int y0 = tile.y0; y0 < tile.y1; y0 += Block::kRows) {
-        std::array<Ray, kWidth> rays, shadows;
-        std::array<bool, kWidth> active, found{}, shadowed{};
-        std::array<Hit, kWidth> hits;
-        std::array<float, kWidth> light_end;
-        for (int i = 0; i < kWidth; ++i) {
-          int x, y;
-          active[i] = Block::pixel(tile, x0, y0, i, x, y);
-          rays[i] = camera.primaryRay(x, y);
-        }
-        tracer_.nearest(rays, active, found, hits);
-        for (int i = 0; i < kWidth; ++i) {
-          found[i] = found[i] && active[i];
-          counts.hits += found[i];
-          shadows[i] = lighting.shadowRay(rays[i], hits[i]);
-          light_end[i] = 1.0f;
-        }
-        tracer_.occluded(shadows, found, light_end, shadowed);
-        for (int i = 0; i < kWidth; ++i) counts.occluded += found[i] && shadowed[i];
-      }
+    std::array<Ray, kWidth> shadow_rays;
+    std::array<bool, kWidth> found{}, shadowed{};
+    std::array<Hit, kWidth> hits;
+    std::array<float, kWidth> light_end;
+    tracer_.nearest(packet.rays, packet.active, found, hits);
+    for (int i = 0; i < kWidth; ++i) {
+      found[i] = found[i] && packet.active[i];
+      counts.hits += found[i];
     }
+    if (!shadows) return;
+    for (int i = 0; i < kWidth; ++i) {
+      shadow_rays[i] = lighting.shadowRay(packet.rays[i], hits[i]);
+      light_end[i] = 1.0f;
+    }
+    tracer_.occluded(shadow_rays, found, light_end, shadowed);
+    for (int i = 0; i < kWidth; ++i) counts.occluded += found[i] && shadowed[i];
   }
 
 private:

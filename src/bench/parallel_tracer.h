@@ -6,6 +6,7 @@
 #include "render/course_shading.h"
 #include "render/tile_pool.h"
 
+#include <array>
 #include <cstdint>
 
 namespace kdtrace {
@@ -32,6 +33,30 @@ struct PacketBlock {
     return inside;
   }
 };
+
+// A packet's primary rays, and which of its lanes lie in the tile.
+template <int Width>
+struct PixelPacket {
+  std::array<Ray, Width> rays;
+  std::array<bool, Width> active;
+};
+
+// trace(packet) for each of the tile's packets (PacketBlock), in order.
+template <int Width, typename Trace>
+void forEachPacket(const Tile& tile, const Camera& camera, Trace trace) {
+  using Block = PacketBlock<Width>;
+  for (int x0 = tile.x0; x0 < tile.x1; x0 += Block::kColumns) {
+    for (int y0 = tile.y0; y0 < tile.y1; y0 += Block::kRows) {
+      PixelPacket<Width> packet;
+      for (int i = 0; i < Width; ++i) {
+        int x, y;
+        packet.active[i] = Block::pixel(tile, x0, y0, i, x, y);
+        packet.rays[i] = camera.primaryRay(x, y);
+      }
+      trace(packet);
+    }
+  }
+}
 
 // make_worker() gives each thread a worker with
 //   void traceTile(const Tile&, const Camera&, const CourseLighting&, ImageCounts&)

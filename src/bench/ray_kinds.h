@@ -1,12 +1,14 @@
 #pragma once
-// The benchmark's image of single rays split by kind (kdtrace bench
-// --by-kind), so that a system's time can be laid to the rays that cost
-// it: primary rays that miss the scene's box, that enter it and miss, that
-// hit; and the shadow rays of the hits, unoccluded or occluded. A shadow
-// ray is traced right after its primary ray, as in the image (a tree with
-// ropes starts it where the primary's hit was found); its time is the
-// pair's less the primary's.
+// The benchmark's image split by kind of ray (kdtrace bench --by-kind), so
+// that a system's time can be laid to the rays that cost it: single
+// primary rays that miss the scene's box, that enter it and miss, that
+// hit, and the shadow rays of the hits, unoccluded or occluded; packets'
+// primary rays and their shadow rays. A shadow ray (or packet) is traced
+// right after its primary, as in the image (a tree with ropes starts it
+// where the primary's hit was found); its time is the pair's less the
+// primary's.
 
+#include "bench/parallel_tracer.h"
 #include "geometry/bounds3.h"
 #include "render/camera.h"
 #include "render/course_shading.h"
@@ -64,6 +66,25 @@ double traceKind(Queries& queries, const std::vector<Ray>& rays, const CourseLig
     Hit hit;
     if (queries.nearest(ray, hit) && shadows) queries.occluded(lighting.shadowRay(ray, hit), 1.0f);
   }
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// The image's packets of Width rays (PacketBlock), in the tiles' order.
+template <int Width>
+std::vector<PixelPacket<Width>> imagePackets(const Camera& camera, int size) {
+  std::vector<PixelPacket<Width>> packets;
+  for (const Tile& tile : imageTiles(size, size))
+    forEachPacket<Width>(tile, camera, [&](const PixelPacket<Width>& packet) { packets.push_back(packet); });
+  return packets;
+}
+
+// Seconds for a packet worker (tracePacket) to trace the packets and, with
+// shadows, each packet's shadow rays right after it.
+template <typename Worker, typename Packet>
+double tracePackets(Worker& worker, const std::vector<Packet>& packets, const CourseLighting& lighting, bool shadows) {
+  ImageCounts counts;
+  const auto start = std::chrono::steady_clock::now();
+  for (const Packet& packet : packets) worker.tracePacket(packet, lighting, shadows, counts);
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 

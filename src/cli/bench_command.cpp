@@ -477,24 +477,86 @@ std::vector<SetFigures> measureSets(const std::vector<RaySet>& sets, const Cours
   return figures;
 }
 
-// A kind's row: its figures per ray.
-nlohmann::ordered_json kindRow(const char* kind, std::size_t rays, const SetFigures& f, bool compared) {
-  const double n = rays > 0 ? double(rays) : 1;
+// A kind's row: its figures per ray (or per packet, unit "packets"), with
+// kdtrace's counts where they were counted.
+nlohmann::ordered_json kindRow(const std::string& kind, const char* unit, std::size_t number, const SetFigures& f,
+                               bool compared, bool counted) {
+  const double n = number > 0 ? double(number) : 1;
   nlohmann::ordered_json j;
   j["kind"] = kind;
-  j["rays"] = rays;
+  j[unit] = number;
   j["kdtrace_ns"] = f.kdtrace / n * 1e9;
   if (compared) j["embree_ns"] = f.embree / n * 1e9;
+  if (!counted) return j;
   j["steps"] = double(f.counts.traversal_steps) / n;
   j["leaves"] = double(f.counts.leaves_visited) / n;
   j["tests"] = double(f.counts.intersection_tests) / n;
   return j;
 }
 
-// --by-kind: a scene's image of single rays split by kind (ray_kinds.h),
-// each kind traced apart, kdtrace and Embree taking turns, one thread:
-// where each system's time goes. A kind of shadow ray is timed as the
-// pairs of primary and shadow ray, less the same primaries alone.
+// --by-kind's single rays: the image's primary rays that miss the scene's
+// box, that miss inside it and that hit, and the shadow rays that reach
+// the light and that are occluded, kdtrace's and Embree's (where given)
+// taking turns; figures per ray.
+template <typename Test, typename Comparator>
+void addSingleRayKinds(const KdAccelerator& engine, const Camera& camera, const CourseLighting& lighting, int size,
+                       int runs, Comparator* embree, nlohmann::ordered_json& kinds) {
+  EngineQueries<KdAccelerator, Test> queries(engine);
+  EngineQueries<KdAccelerator, Test, true> counting(engine);
+  const RayKinds rays = classifyRays(camera, lighting, size, engine.tree().boxes[0], queries);
+  std::vector<SetFigures> f = measureSets({{&rays.missing_box, false},
+                                           {&rays.missing_inside, false},
+                                           {&rays.hitting, false},
+                                           {&rays.lit, false},
+                                           {&rays.lit, true},
+                                           {&rays.shadowed, false},
+                                           {&rays.shadowed, true}},
+                                          lighting, runs, queries, counting, embree);
+  f[4] -= f[3];
+  f[6] -= f[5];
+  const bool compared = embree != nullptr;
+  kinds.push_back(kindRow("primary, misses the box", "rays", rays.missing_box.size(), f[0], compared, true));
+  kinds.push_back(kindRow("primary, misses inside it", "rays", rays.missing_inside.size(), f[1], compared, true));
+  kinds.push_back(kindRow("primary, hits", "rays", rays.hitting.size(), f[2], compared, true));
+  kinds.push_back(kindRow("shadow, reaches the light", "rays", rays.lit.size(), f[4], compared, true));
+  kinds.push_back(kindRow("shadow, occluded", "rays", rays.shadowed.size(), f[6], compared, true));
+}
+
+// --by-kind's packets of Width rays: the image's primary packets, and the
+// shadow packets of those with a hit (timed as the pairs less the
+// primaries), kdtrace's and Embree's (where given) taking turns; figures
+// per packet.
+template <int Width, typename EngineWorker, typename EmbreeWorker>
+void addPacketKinds(const Camera& camera, const CourseLighting& lighting, int size, int runs, EngineWorker& kdtrace,
+                    EmbreeWorker* embree, nlohmann::ordered_json& kinds) {
+  const std::vector<PixelPacket<Width>> packets = imagePackets<Width>(camera, size);
+  std::size_t with_hits = 0;
+  for (const PixelPacket<Width>& packet : packets) {
+    ImageCounts counts;
+    kdtrace.tracePacket(packet, lighting, false, counts);
+    with_hits += counts.hits > 0;
+  }
+  std::vector<double> kdtrace_times[2], embree_times[2];  // [shadows]
+  for (int run = 0; run < runs; ++run) {
+    for (bool shadows : {false, true}) {
+      kdtrace_times[shadows].push_back(tracePackets(kdtrace, packets, lighting, shadows));
+      if (embree) embree_times[shadows].push_back(tracePackets(*embree, packets, lighting, shadows));
+    }
+  }
+  SetFigures primary, pairs;
+  primary.kdtrace = median(kdtrace_times[0]);
+  pairs.kdtrace = median(kdtrace_times[1]);
+  if (embree) primary.embree = median(embree_times[0]), pairs.embree = median(embree_times[1]);
+  pairs -= primary;
+  const std::string name = "packets of " + std::to_string(Width);
+  kinds.push_back(kindRow(name + ", primary", "packets", packets.size(), primary, embree != nullptr, false));
+  kinds.push_back(kindRow(name + ", shadow", "packets", with_hits, pairs, embree != nullptr, false));
+}
+
+// --by-kind: a scene's image split by kind of ray (ray_kinds.h), each kind
+// traced apart, kdtrace and Embree taking turns, one thread: where each
+// system's time goes. The single rays' kinds, and the packets' of the
+// widths --modes names.
 nlohmann::ordered_json kindsOfScene(const BenchScene& scene, const BenchArguments& a) {
   const auto [camera, lighting] = viewOf(scene);
   const TriangleSoup soup(scene.mesh);
@@ -510,26 +572,23 @@ nlohmann::ordered_json kindsOfScene(const BenchScene& scene, const BenchArgument
   nlohmann::ordered_json result;
   result["scene"] = scene.name;
   result["triangles"] = scene.mesh.triangles.size();
+  nlohmann::ordered_json& kinds = result["kinds"];
   withEngineTest(a.test, [&](auto test) {
-    EngineQueries<KdAccelerator, decltype(test)> queries(engine);
-    EngineQueries<KdAccelerator, decltype(test), true> counting(engine);
-    const RayKinds rays = classifyRays(camera, lighting, scene.size, engine.tree().boxes[0], queries);
-    std::vector<SetFigures> f = measureSets({{&rays.missing_box, false},
-                                             {&rays.missing_inside, false},
-                                             {&rays.hitting, false},
-                                             {&rays.lit, false},
-                                             {&rays.lit, true},
-                                             {&rays.shadowed, false},
-                                             {&rays.shadowed, true}},
-                                            lighting, a.runs, queries, counting, embree);
-    f[4] -= f[3];
-    f[6] -= f[5];
-    const bool compared = embree != nullptr;
-    result["kinds"] = {kindRow("primary, misses the box", rays.missing_box.size(), f[0], compared),
-                       kindRow("primary, misses inside it", rays.missing_inside.size(), f[1], compared),
-                       kindRow("primary, hits", rays.hitting.size(), f[2], compared),
-                       kindRow("shadow, reaches the light", rays.lit.size(), f[4], compared),
-                       kindRow("shadow, occluded", rays.shadowed.size(), f[6], compared)};
+    if (contains(a.modes, "single"))
+      addSingleRayKinds<decltype(test)>(engine, camera, lighting, scene.size, a.runs, embree, kinds);
+    const auto packet_kinds = [&](auto lanes) {
+      constexpr int kWidth = decltype(lanes)::kWidth;
+      EnginePacketWorker<decltype(lanes), decltype(test)> kdtrace_packets(engine);
+#ifdef KDTRACE_HAVE_EMBREE
+      EmbreePacketWorker<kWidth> embree_worker(embree_scene);
+      EmbreePacketWorker<kWidth>* embree_packets = embree ? &embree_worker : nullptr;
+#else
+      decltype(kdtrace_packets)* embree_packets = nullptr;  // no comparator
+#endif
+      addPacketKinds<kWidth>(camera, lighting, scene.size, a.runs, kdtrace_packets, embree_packets, kinds);
+    };
+    if (contains(a.modes, "packet4")) packet_kinds(Lanes4());
+    if (contains(a.modes, "packet8")) packet_kinds(Lanes8());
   });
   return result;
 }
@@ -537,18 +596,25 @@ nlohmann::ordered_json kindsOfScene(const BenchScene& scene, const BenchArgument
 void printKinds(const nlohmann::ordered_json& s) {
   std::printf("\n%s: %s triangles\n", s["scene"].get<std::string>().c_str(),
               std::to_string(s["triangles"].get<std::size_t>()).c_str());
-  std::printf("  %-26s %7s %11s %11s %9s %8s %7s %7s\n", "kind", "rays", "kdtrace ns", "embree ns", "/ embree",
-              "steps", "leaves", "tests");
+  std::printf("  %-26s %8s %11s %11s %9s %8s %7s %7s\n", "kind (per ray or packet)", "number", "kdtrace ns",
+              "embree ns", "/ embree", "steps", "leaves", "tests");
+  const auto figure = [](const nlohmann::ordered_json& k, const char* key, const char* format) {
+    char text[24] = "-";
+    if (k.contains(key)) std::snprintf(text, sizeof text, format, k[key].get<double>());
+    return std::string(text);
+  };
   for (const auto& k : s["kinds"]) {
     const double kdtrace = k["kdtrace_ns"].get<double>();
-    char embree[16] = "-", ratio[16] = "-";
+    std::string ratio = "-";
     if (k.contains("embree_ns") && k["embree_ns"].get<double>() > 0) {
-      std::snprintf(embree, sizeof embree, "%.1f", k["embree_ns"].get<double>());
-      std::snprintf(ratio, sizeof ratio, "%.2f", kdtrace / k["embree_ns"].get<double>());
+      char text[24];
+      std::snprintf(text, sizeof text, "%.2f", kdtrace / k["embree_ns"].get<double>());
+      ratio = text;
     }
-    std::printf("  %-26s %7zu %11.1f %11s %9s %8.2f %7.2f %7.2f\n", k["kind"].get<std::string>().c_str(),
-                k["rays"].get<std::size_t>(), kdtrace, embree, ratio, k["steps"].get<double>(),
-                k["leaves"].get<double>(), k["tests"].get<double>());
+    const std::size_t number = (k.contains("rays") ? k["rays"] : k["packets"]).get<std::size_t>();
+    std::printf("  %-26s %8zu %11.1f %11s %9s %8s %7s %7s\n", k["kind"].get<std::string>().c_str(), number, kdtrace,
+                figure(k, "embree_ns", "%.1f").c_str(), ratio.c_str(), figure(k, "steps", "%.2f").c_str(),
+                figure(k, "leaves", "%.2f").c_str(), figure(k, "tests", "%.2f").c_str());
   }
 }
 
@@ -629,9 +695,10 @@ void addBenchCommand(CLI::App& app) {
                       "instead: compare the bench's tree with one of these k-d tree options applied on top (one "
                       "string, e.g. \"--intersection-cost 0.5\"), image by image in turns, one thread");
   command->add_flag("--by-kind", a->by_kind,
-                    "instead: the single rays of each image split by kind (primary rays missing the scene's box, "
-                    "missing inside it, hitting; shadow rays reaching the light, occluded), each kind timed apart, "
-                    "one thread, with kdtrace's steps, leaves and tests per ray");
+                    "instead: each image split by kind of ray (single primary rays missing the scene's box, "
+                    "missing inside it, hitting; shadow rays reaching the light, occluded; primary and shadow "
+                    "packets of the --modes), each kind timed apart, one thread, with kdtrace's steps, leaves and "
+                    "tests per single ray");
   command->add_option("--test", a->test,
                       "the engine's ray/triangle test: moller-trumbore (the one the leaf blocks use) or optimized "
                       "(the course's)")

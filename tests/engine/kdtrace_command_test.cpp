@@ -283,11 +283,12 @@ TEST_F(KdtraceCommand, BenchComparesTwoTreesImageByImage) {
   EXPECT_NE(both.err.find("are three studies"), std::string::npos) << both.err;
 }
 
-// --by-kind splits the bench's image of single rays by kind and traces
-// each kind apart: the kinds add up to the image, every pixel's primary ray
-// and a shadow ray per hit, and kdtrace's counts over the kinds to the
+// --by-kind splits the bench's image by kind of ray and traces each kind
+// apart: the single rays' kinds add up to the image, every pixel's primary
+// ray and a shadow ray per hit, and kdtrace's counts over them to the
 // counts of the same image rendered with the same tree (the shadow rays
-// traced right after their primaries, starting by their ropes as there).
+// traced right after their primaries, starting by their ropes as there);
+// the packets' kinds are the image's packets and those with a hit.
 TEST_F(KdtraceCommand, BenchByKindSplitsTheImagesRays) {
   CommandResult result = run("bench --scenes teapot --runs 1 --by-kind --json kinds.json");
   ASSERT_EQ(result.exit_code, 0) << result.err;
@@ -295,12 +296,17 @@ TEST_F(KdtraceCommand, BenchByKindSplitsTheImagesRays) {
   const nlohmann::json bench = json("kinds.json");
   const nlohmann::json& kinds = bench["scenes"][0]["kinds"];
   const char* names[] = {"primary, misses the box", "primary, misses inside it", "primary, hits",
-                         "shadow, reaches the light", "shadow, occluded"};
-  ASSERT_EQ(kinds.size(), 5u);
+                         "shadow, reaches the light", "shadow, occluded", "packets of 4, primary",
+                         "packets of 4, shadow", "packets of 8, primary", "packets of 8, shadow"};
+  ASSERT_EQ(kinds.size(), 9u);
+  for (std::size_t k = 0; k < 9; ++k) {
+    EXPECT_EQ(kinds[k]["kind"], names[k]);
+    EXPECT_EQ(kinds[k].contains("embree_ns"), !bench["embree"].is_null()) << names[k];
+    EXPECT_EQ(kinds[k].contains("steps"), k < 5) << names[k];  // counted for single rays
+  }
   std::uint64_t rays[5];
   double steps = 0, tests = 0, leaves = 0, primary_steps = 0, primary_tests = 0;
   for (std::size_t k = 0; k < 5; ++k) {
-    EXPECT_EQ(kinds[k]["kind"], names[k]);
     rays[k] = kinds[k]["rays"].get<std::uint64_t>();
     const double n = double(rays[k]);
     steps += kinds[k]["steps"].get<double>() * n;
@@ -308,13 +314,23 @@ TEST_F(KdtraceCommand, BenchByKindSplitsTheImagesRays) {
     leaves += kinds[k]["leaves"].get<double>() * n;
     if (k == 2) primary_steps = steps, primary_tests = tests;  // the three primary kinds
     if (k < 3) EXPECT_GT(kinds[k]["kdtrace_ns"].get<double>(), 0) << names[k];
-    EXPECT_EQ(kinds[k].contains("embree_ns"), !bench["embree"].is_null()) << names[k];
   }
   EXPECT_EQ(rays[0] + rays[1] + rays[2], 256u * 256u);
   EXPECT_EQ(rays[3] + rays[4], rays[2]);
   // A ray that misses the scene's box is answered by the box alone.
   EXPECT_EQ(kinds[0]["steps"].get<double>(), 0);
   EXPECT_EQ(kinds[0]["tests"].get<double>(), 0);
+  // Every 2 x 2 and 2 x 4 block of the image is a packet; the shadow
+  // packets are those with a hit, at least a hit's worth of them.
+  EXPECT_EQ(kinds[5]["packets"], 256u * 256u / 4);
+  EXPECT_EQ(kinds[7]["packets"], 256u * 256u / 8);
+  for (std::size_t k : {6, 8}) {
+    EXPECT_LE(kinds[k]["packets"].get<std::uint64_t>(), kinds[k - 1]["packets"].get<std::uint64_t>());
+    EXPECT_GE(kinds[k]["packets"].get<std::uint64_t>() * (k == 6 ? 4 : 8), rays[2]);
+  }
+  CommandResult packets = run("bench --scenes teapot --runs 1 --by-kind --modes packet8 --json packets.json");
+  ASSERT_EQ(packets.exit_code, 0) << packets.err;
+  EXPECT_EQ(json("packets.json")["scenes"][0]["kinds"].size(), 2u);
 
   ASSERT_EQ(run("render --accel quickest --test moller-trumbore --stats-json s.json").exit_code, 0);
   const nlohmann::json image = json("s.json");
