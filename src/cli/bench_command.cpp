@@ -478,13 +478,15 @@ std::vector<SetFigures> measureSets(const std::vector<RaySet>& sets, const Cours
 }
 
 // A kind's row: its figures per ray (or per packet, unit "packets"), with
-// kdtrace's counts where they were counted.
+// kdtrace's counts where they were counted; none for a kind the image has
+// no rays of.
 nlohmann::ordered_json kindRow(const std::string& kind, const char* unit, std::size_t number, const SetFigures& f,
                                bool compared, bool counted) {
-  const double n = number > 0 ? double(number) : 1;
   nlohmann::ordered_json j;
   j["kind"] = kind;
   j[unit] = number;
+  if (number == 0) return j;
+  const double n = double(number);
   j["kdtrace_ns"] = f.kdtrace / n * 1e9;
   if (compared) j["embree_ns"] = f.embree / n * 1e9;
   if (!counted) return j;
@@ -604,17 +606,17 @@ void printKinds(const nlohmann::ordered_json& s) {
     return std::string(text);
   };
   for (const auto& k : s["kinds"]) {
-    const double kdtrace = k["kdtrace_ns"].get<double>();
     std::string ratio = "-";
     if (k.contains("embree_ns") && k["embree_ns"].get<double>() > 0) {
       char text[24];
-      std::snprintf(text, sizeof text, "%.2f", kdtrace / k["embree_ns"].get<double>());
+      std::snprintf(text, sizeof text, "%.2f", k["kdtrace_ns"].get<double>() / k["embree_ns"].get<double>());
       ratio = text;
     }
     const std::size_t number = (k.contains("rays") ? k["rays"] : k["packets"]).get<std::size_t>();
-    std::printf("  %-26s %8zu %11.1f %11s %9s %8s %7s %7s\n", k["kind"].get<std::string>().c_str(), number, kdtrace,
-                figure(k, "embree_ns", "%.1f").c_str(), ratio.c_str(), figure(k, "steps", "%.2f").c_str(),
-                figure(k, "leaves", "%.2f").c_str(), figure(k, "tests", "%.2f").c_str());
+    std::printf("  %-26s %8zu %11s %11s %9s %8s %7s %7s\n", k["kind"].get<std::string>().c_str(), number,
+                figure(k, "kdtrace_ns", "%.1f").c_str(), figure(k, "embree_ns", "%.1f").c_str(), ratio.c_str(),
+                figure(k, "steps", "%.2f").c_str(), figure(k, "leaves", "%.2f").c_str(),
+                figure(k, "tests", "%.2f").c_str());
   }
 }
 

@@ -304,6 +304,19 @@ TEST_F(KdtraceCommand, BenchByKindSplitsTheImagesRays) {
     EXPECT_EQ(kinds[k].contains("embree_ns"), !bench["embree"].is_null()) << names[k];
     EXPECT_EQ(kinds[k].contains("steps"), k < 5) << names[k];  // counted for single rays
   }
+  // A kind the image has no rays of has no figures: a flat scene of one
+  // triangle is hit by no ray.
+  {
+    std::ofstream flat(directory + "/flat.obj");
+    flat << "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n";
+  }
+  CommandResult flat = run("bench --scenes flat.obj --runs 1 --by-kind --modes single --json flat.json");
+  ASSERT_EQ(flat.exit_code, 0) << flat.err;
+  const nlohmann::json flat_kinds = json("flat.json")["scenes"][0]["kinds"];
+  ASSERT_EQ(flat_kinds.size(), 5u);
+  EXPECT_EQ(flat_kinds[2]["rays"], 0);
+  EXPECT_FALSE(flat_kinds[2].contains("kdtrace_ns"));
+  EXPECT_NE(flat.out.find("primary, hits"), std::string::npos) << flat.out;
   std::uint64_t rays[5];
   double steps = 0, tests = 0, leaves = 0, primary_steps = 0, primary_tests = 0;
   for (std::size_t k = 0; k < 5; ++k) {
