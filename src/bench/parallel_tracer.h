@@ -41,6 +41,14 @@ struct PixelPacket {
   std::array<bool, Width> active;
 };
 
+// trace(ray) for each pixel's primary ray of the tile, column by column,
+// as the single-ray workers take them.
+template <typename Trace>
+void forEachPixel(const Tile& tile, const Camera& camera, Trace trace) {
+  for (int x = tile.x0; x < tile.x1; ++x)
+    for (int y = tile.y0; y < tile.y1; ++y) trace(camera.primaryRay(x, y));
+}
+
 // trace(packet) for each of the tile's packets (PacketBlock), in order.
 template <int Width, typename Trace>
 void forEachPacket(const Tile& tile, const Camera& camera, Trace trace) {
@@ -86,15 +94,12 @@ struct SingleRayWorker {
   Queries queries;
 
   void traceTile(const Tile& tile, const Camera& camera, const CourseLighting& lighting, ImageCounts& counts) {
-    for (int x = tile.x0; x < tile.x1; ++x) {
-      for (int y = tile.y0; y < tile.y1; ++y) {
-        const Ray ray = camera.primaryRay(x, y);
-        Hit hit;
-        if (!queries.nearest(ray, hit)) continue;
-        ++counts.hits;
-        counts.occluded += queries.occluded(lighting.shadowRay(ray, hit), 1.0f);
-      }
-    }
+    forEachPixel(tile, camera, [&](const Ray& ray) {
+      Hit hit;
+      if (!queries.nearest(ray, hit)) return;
+      ++counts.hits;
+      counts.occluded += queries.occluded(lighting.shadowRay(ray, hit), 1.0f);
+    });
   }
 };
 

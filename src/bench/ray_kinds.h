@@ -22,8 +22,7 @@
 namespace kdtrace {
 
 // The primary rays of each kind, each kind in the image's order (the tiles'
-// order, a tile's pixels column by column, as the bench's workers take
-// them).
+// order, a tile's pixels as the bench's single-ray workers take them).
 struct RayKinds {
   std::vector<Ray> missing_box, missing_inside, hitting;
   // Of the hitting rays, those whose shadow ray reaches the light, and
@@ -38,35 +37,20 @@ RayKinds classifyRays(const Camera& camera, const CourseLighting& lighting, int 
                       Queries& queries) {
   RayKinds kinds;
   for (const Tile& tile : imageTiles(size, size)) {
-    for (int x = tile.x0; x < tile.x1; ++x) {
-      for (int y = tile.y0; y < tile.y1; ++y) {
-        const Ray ray = camera.primaryRay(x, y);
-        float t_enter, t_exit;
-        Hit hit;
-        if (!scene_box.intersect(ray, std::numeric_limits<float>::infinity(), t_enter, t_exit)) {
-          kinds.missing_box.push_back(ray);
-        } else if (!queries.nearest(ray, hit)) {
-          kinds.missing_inside.push_back(ray);
-        } else {
-          kinds.hitting.push_back(ray);
-          (queries.occluded(lighting.shadowRay(ray, hit), 1.0f) ? kinds.shadowed : kinds.lit).push_back(ray);
-        }
+    forEachPixel(tile, camera, [&](const Ray& ray) {
+      float t_enter, t_exit;
+      Hit hit;
+      if (!scene_box.intersect(ray, std::numeric_limits<float>::infinity(), t_enter, t_exit)) {
+        kinds.missing_box.push_back(ray);
+      } else if (!queries.nearest(ray, hit)) {
+        kinds.missing_inside.push_back(ray);
+      } else {
+        kinds.hitting.push_back(ray);
+        (queries.occluded(lighting.shadowRay(ray, hit), 1.0f) ? kinds.shadowed : kinds.lit).push_back(ray);
       }
-    }
+    });
   }
   return kinds;
-}
-
-// Seconds to trace the rays' nearest hits and, with shadows, each hit's
-// shadow ray right after it.
-template <typename Queries>
-double traceKind(Queries& queries, const std::vector<Ray>& rays, const CourseLighting& lighting, bool shadows) {
-  const auto start = std::chrono::steady_clock::now();
-  for (const Ray& ray : rays) {
-    Hit hit;
-    if (queries.nearest(ray, hit) && shadows) queries.occluded(lighting.shadowRay(ray, hit), 1.0f);
-  }
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 // The image's packets of Width rays (PacketBlock), in the tiles' order.
@@ -78,14 +62,34 @@ std::vector<PixelPacket<Width>> imagePackets(const Camera& camera, int size) {
   return packets;
 }
 
+// The seconds work() takes.
+template <typename Work>
+double secondsFor(Work work) {
+  const auto start = std::chrono::steady_clock::now();
+  work();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Seconds to trace the rays' nearest hits and, with shadows, each hit's
+// shadow ray right after it.
+template <typename Queries>
+double traceKind(Queries& queries, const std::vector<Ray>& rays, const CourseLighting& lighting, bool shadows) {
+  return secondsFor([&] {
+    for (const Ray& ray : rays) {
+      Hit hit;
+      if (queries.nearest(ray, hit) && shadows) queries.occluded(lighting.shadowRay(ray, hit), 1.0f);
+    }
+  });
+}
+
 // Seconds for a packet worker (tracePacket) to trace the packets and, with
 // shadows, each packet's shadow rays right after it.
 template <typename Worker, typename Packet>
 double tracePackets(Worker& worker, const std::vector<Packet>& packets, const CourseLighting& lighting, bool shadows) {
   ImageCounts counts;
-  const auto start = std::chrono::steady_clock::now();
-  for (const Packet& packet : packets) worker.tracePacket(packet, lighting, shadows, counts);
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return secondsFor([&] {
+    for (const Packet& packet : packets) worker.tracePacket(packet, lighting, shadows, counts);
+  });
 }
 
 }  // namespace kdtrace

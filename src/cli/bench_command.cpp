@@ -58,7 +58,7 @@ struct BenchArguments {
   AcceleratorArguments accelerator = quickestTree();
   AcceleratorChoice choice;  // from accelerator, once parsed (for a scene of no triangles)
   std::string versus;        // k-d tree options of a second tree to compare with the first
-  bool by_kind = false;      // each kind of single ray timed apart instead
+  bool by_kind = false;      // each kind of ray (single and packets) timed apart instead
   AcceleratorArguments versus_accelerator;  // accelerator with versus applied, once parsed
 };
 
@@ -452,23 +452,37 @@ struct SetFigures {
   }
 };
 
-// Each set's figures: kdtrace's queries and Embree's (where given) traced
-// in turns, set after set, runs times; then the counts from kdtrace's
-// counting queries.
+// The median seconds of each of `sets` sets of rays, traced runs times, set
+// after set, kdtrace's and Embree's (where compared) in turns: kdtrace(k)
+// and embree(k) trace set k and return the seconds they took.
+template <typename TraceKdtrace, typename TraceEmbree>
+std::vector<SetFigures> timeInTurns(std::size_t sets, int runs, bool compared, TraceKdtrace kdtrace,
+                                    TraceEmbree embree) {
+  std::vector<std::vector<double>> kdtrace_times(sets), embree_times(sets);
+  for (int run = 0; run < runs; ++run) {
+    for (std::size_t k = 0; k < sets; ++k) {
+      kdtrace_times[k].push_back(kdtrace(k));
+      if (compared) embree_times[k].push_back(embree(k));
+    }
+  }
+  std::vector<SetFigures> figures(sets);
+  for (std::size_t k = 0; k < sets; ++k) {
+    figures[k].kdtrace = median(kdtrace_times[k]);
+    if (compared) figures[k].embree = median(embree_times[k]);
+  }
+  return figures;
+}
+
+// Each set's figures (timeInTurns), and kdtrace's counts from its counting
+// queries.
 template <typename Queries, typename CountingQueries, typename Comparator>
 std::vector<SetFigures> measureSets(const std::vector<RaySet>& sets, const CourseLighting& lighting, int runs,
                                     Queries& kdtrace, CountingQueries& counting, Comparator* embree) {
-  std::vector<std::vector<double>> kdtrace_times(sets.size()), embree_times(sets.size());
-  for (int run = 0; run < runs; ++run) {
-    for (std::size_t k = 0; k < sets.size(); ++k) {
-      kdtrace_times[k].push_back(traceKind(kdtrace, *sets[k].rays, lighting, sets[k].shadows));
-      if (embree) embree_times[k].push_back(traceKind(*embree, *sets[k].rays, lighting, sets[k].shadows));
-    }
-  }
-  std::vector<SetFigures> figures(sets.size());
+  std::vector<SetFigures> figures = timeInTurns(
+      sets.size(), runs, embree != nullptr,
+      [&](std::size_t k) { return traceKind(kdtrace, *sets[k].rays, lighting, sets[k].shadows); },
+      [&](std::size_t k) { return traceKind(*embree, *sets[k].rays, lighting, sets[k].shadows); });
   for (std::size_t k = 0; k < sets.size(); ++k) {
-    figures[k].kdtrace = median(kdtrace_times[k]);
-    if (embree) figures[k].embree = median(embree_times[k]);
     const TraceCounts before = counting.counts();
     traceKind(counting, *sets[k].rays, lighting, sets[k].shadows);
     figures[k].counts = counting.counts();
@@ -538,21 +552,14 @@ void addPacketKinds(const Camera& camera, const CourseLighting& lighting, int si
     kdtrace.tracePacket(packet, lighting, false, counts);
     with_hits += counts.hits > 0;
   }
-  std::vector<double> kdtrace_times[2], embree_times[2];  // [shadows]
-  for (int run = 0; run < runs; ++run) {
-    for (bool shadows : {false, true}) {
-      kdtrace_times[shadows].push_back(tracePackets(kdtrace, packets, lighting, shadows));
-      if (embree) embree_times[shadows].push_back(tracePackets(*embree, packets, lighting, shadows));
-    }
-  }
-  SetFigures primary, pairs;
-  primary.kdtrace = median(kdtrace_times[0]);
-  pairs.kdtrace = median(kdtrace_times[1]);
-  if (embree) primary.embree = median(embree_times[0]), pairs.embree = median(embree_times[1]);
-  pairs -= primary;
+  // Set 0 the primary packets alone, set 1 with their shadow packets.
+  std::vector<SetFigures> f = timeInTurns(
+      2, runs, embree != nullptr, [&](std::size_t k) { return tracePackets(kdtrace, packets, lighting, k == 1); },
+      [&](std::size_t k) { return tracePackets(*embree, packets, lighting, k == 1); });
+  f[1] -= f[0];
   const std::string name = "packets of " + std::to_string(Width);
-  kinds.push_back(kindRow(name + ", primary", "packets", packets.size(), primary, embree != nullptr, false));
-  kinds.push_back(kindRow(name + ", shadow", "packets", with_hits, pairs, embree != nullptr, false));
+  kinds.push_back(kindRow(name + ", primary", "packets", packets.size(), f[0], embree != nullptr, false));
+  kinds.push_back(kindRow(name + ", shadow", "packets", with_hits, f[1], embree != nullptr, false));
 }
 
 // --by-kind: a scene's image split by kind of ray (ray_kinds.h), each kind
@@ -621,7 +628,8 @@ void printKinds(const nlohmann::ordered_json& s) {
 }
 
 void kindsStudy(const BenchArguments& a) {
-  std::printf("kdtrace bench --by-kind on %s; medians of %d runs, one thread, kdtrace %s, test %s; per ray\n",
+  std::printf("kdtrace bench --by-kind on %s; medians of %d runs, one thread, kdtrace %s, test %s; per ray or "
+              "packet\n",
               cpuName().c_str(), a.runs, a.choice.name.c_str(), a.test.c_str());
   nlohmann::ordered_json all = benchHeader(a);
   for (const std::string& name : a.scenes) {
