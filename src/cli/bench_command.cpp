@@ -29,6 +29,7 @@
 #include <cstdio>
 #include <stdexcept>
 #include <type_traits>
+#include <utility>
 #include <fstream>
 #include <functional>
 #include <iostream>
@@ -627,18 +628,25 @@ void printKinds(const nlohmann::ordered_json& s) {
   }
 }
 
-void kindsStudy(const BenchArguments& a) {
-  std::printf("kdtrace bench --by-kind on %s; medians of %d runs, one thread, kdtrace %s, test %s; per ray or "
-              "packet\n",
-              cpuName().c_str(), a.runs, a.choice.name.c_str(), a.test.c_str());
-  nlohmann::ordered_json all = benchHeader(a);
+// Each scene of the arguments through study(scene, a), its figures printed
+// by print as they come, then all of them under the header as JSON where
+// --json asks.
+template <typename Study, typename Print>
+void studyScenes(const BenchArguments& a, nlohmann::ordered_json all, Study study, Print print) {
   for (const std::string& name : a.scenes) {
-    nlohmann::ordered_json scene = kindsOfScene(loadBenchScene(name, a), a);
-    printKinds(scene);
+    nlohmann::ordered_json scene = study(loadBenchScene(name, a), a);
+    print(scene);
     std::fflush(stdout);
     all["scenes"].push_back(scene);
   }
   if (!a.json.empty()) writeFileAtomically(a.json, all.dump(2) + "\n");
+}
+
+void kindsStudy(const BenchArguments& a) {
+  std::printf("kdtrace bench --by-kind on %s; medians of %d runs, one thread, kdtrace %s, test %s; per ray or "
+              "packet\n",
+              cpuName().c_str(), a.runs, a.choice.name.c_str(), a.test.c_str());
+  studyScenes(a, benchHeader(a), kindsOfScene, printKinds);
 }
 
 void run(const BenchArguments& a) {
@@ -655,13 +663,7 @@ void run(const BenchArguments& a) {
   std::printf("kdtrace bench on %s, %u cores; medians of %d runs; kdtrace %s, test %s: %s\n",
               all["cpu"].get<std::string>().c_str(), all["cores"].get<unsigned>(), a.runs, a.choice.name.c_str(),
               a.test.c_str(), all["accelerator"].dump().c_str());
-  for (const std::string& name : a.scenes) {
-    nlohmann::ordered_json scene = benchScene(loadBenchScene(name, a), a);
-    printScene(scene);
-    std::fflush(stdout);
-    all["scenes"].push_back(scene);
-  }
-  if (!a.json.empty()) writeFileAtomically(a.json, all.dump(2) + "\n");
+  studyScenes(a, std::move(all), benchScene, printScene);
 }
 
 // The second tree of --versus: the first's arguments with the options
