@@ -93,6 +93,13 @@ if(KDTRACE_HAVE_CALLGRIND_H)
   target_compile_definitions(kdtrace PRIVATE KDTRACE_HAVE_CALLGRIND)
 endif()
 
+# How a program of one's own queries the engine (README, "The engine in a
+# program of one's own").
+add_executable(ray_queries examples/ray_queries.cpp)
+target_link_libraries(ray_queries PRIVATE kdtrace_engine)
+target_compile_options(ray_queries PRIVATE -Wall -Wextra -pedantic)
+set_target_properties(ray_queries PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
 add_subdirectory(classic)
 
 include(CTest)

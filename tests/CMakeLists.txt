@@ -50,3 +50,7 @@ add_test(NAME classic_assignment_command_lines
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME classic_measure_script
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/classic/measure_test.py)
+
+# The example of the engine in a program of one's own: its tree's answers
+# equal brute force's (its exit code says so).
+add_test(NAME example_ray_queries COMMAND ray_queries)
