@@ -7,6 +7,7 @@
 // for ASCII files, its line) instead of giving a wrong mesh.
 
 #include "scene/scene_loader.h"
+#include "scene/text_words.h"
 #include "scene/vertex_normals.h"
 
 #include <assimp/Importer.hpp>
@@ -14,7 +15,6 @@
 #include <assimp/scene.h>
 #include <zlib.h>
 
-#include <charconv>
 #include <cstdint>
 #include <cstring>
 #include <stdexcept>
@@ -113,20 +113,6 @@ private:
     return true;
   }
 
-  // The line's words, separated by spaces, tabs or a carriage return.
-  static void splitWords(std::string_view line, std::vector<std::string_view>& words) {
-    words.clear();
-    const auto space = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
-    for (std::size_t i = 0; i < line.size();) {
-      if (space(line[i])) {
-        ++i;
-        continue;
-      }
-      const std::size_t begin = i;
-      while (i < line.size() && !space(line[i])) ++i;
-      words.push_back(line.substr(begin, i - begin));
-    }
-  }
   static std::vector<std::string> words(std::string_view line) {
     std::vector<std::string_view> views;
     splitWords(line, views);
@@ -148,8 +134,7 @@ private:
       } else if (w[0] == "element" && w.size() == 3) {
         PlyElement element;
         element.name = w[1];
-        const auto [end, error] = std::from_chars(w[2].data(), w[2].data() + w[2].size(), element.count);
-        if (error != std::errc() || end != w[2].data() + w[2].size()) fail("malformed element count '" + w[2] + "'");
+        if (!parseNumber(std::string_view(w[2]), element.count)) fail("malformed element count '" + w[2] + "'");
         elements_.push_back(element);
       } else if (w[0] == "property") {
         addProperty(w);
@@ -214,19 +199,11 @@ private:
 
   // A number of the type, whole words only (integers for integer types).
   double number(std::string_view word, const PlyType& type) const {
-    const char* begin = word.data() + (word.size() > 1 && word[0] == '+');
-    const char* const end = word.data() + word.size();
-    std::from_chars_result result;
     double value = 0;
-    if (type.kind == PlyType::real) {
-      result = std::from_chars(begin, end, value);
-    } else {
-      long long integer = 0;
-      result = std::from_chars(begin, end, integer);
-      value = static_cast<double>(integer);
-    }
-    if (result.ec != std::errc() || result.ptr != end) fail("malformed number '" + std::string(word) + "'");
-    return value;
+    long long integer = 0;
+    const bool read = type.kind == PlyType::real ? parseNumber(word, value) : parseNumber(word, integer);
+    if (!read) fail("malformed number '" + std::string(word) + "'");
+    return type.kind == PlyType::real ? value : static_cast<double>(integer);
   }
 
   // Values in the file's byte order, one element after another.
