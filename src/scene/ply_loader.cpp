@@ -45,16 +45,22 @@ struct PlyType {
   Kind kind = real;
 };
 
+// The type a header names (each has an old name and a sized one).
 bool plyType(const std::string& name, PlyType& type) {
   static const struct {
     const char* names[2];
     PlyType type;
-  } types[] = {{{"char", "int8"}, {1, PlyType::signed_integer}},    {{"uchar", "uint8"}, {1, PlyType::unsigned_integer}},
-               {{"short", "int16"}, {2, PlyType::signed_integer}},  {{"ushort", "uint16"}, {2, PlyType::unsigned_integer}},
-               {{"int", "int32"}, {4, PlyType::signed_integer}},    {{"uint", "uint32"}, {4, PlyType::unsigned_integer}},
-               {{"float", "float32"}, {4, PlyType::real}},          {{"double", "float64"}, {8, PlyType::real}}};
-  for (const auto& t : types)
-    if (name == t.names[0] || name == t.names[1]) return type = t.type, true;
+  } types[] = {
+      {{"char", "int8"}, {1, PlyType::signed_integer}},   {{"uchar", "uint8"}, {1, PlyType::unsigned_integer}},
+      {{"short", "int16"}, {2, PlyType::signed_integer}}, {{"ushort", "uint16"}, {2, PlyType::unsigned_integer}},
+      {{"int", "int32"}, {4, PlyType::signed_integer}},   {{"uint", "uint32"}, {4, PlyType::unsigned_integer}},
+      {{"float", "float32"}, {4, PlyType::real}},         {{"double", "float64"}, {8, PlyType::real}}};
+  for (const auto& t : types) {
+    if (name == t.names[0] || name == t.names[1]) {
+      type = t.type;
+      return true;
+    }
+  }
   return false;
 }
 
@@ -99,7 +105,8 @@ private:
     fail(problem);
   }
   [[noreturn]] void failEnded(const PlyElement& element, std::uint64_t i) {
-    failAtEnd("the file ends at " + element.name + " " + std::to_string(i + 1) + " of " + std::to_string(element.count));
+    failAtEnd("the file ends at " + element.name + " " + std::to_string(i + 1) + " of " +
+              std::to_string(element.count));
   }
 
   // The next line of the data (without its end), false at the end.
@@ -121,7 +128,8 @@ private:
 
   void readHeader() {
     std::string_view line;
-    if (!nextLine(line) || words(line) != std::vector<std::string>{"ply"}) fail("not a PLY file ('ply' is not its first line)");
+    if (!nextLine(line) || words(line) != std::vector<std::string>{"ply"})
+      fail("not a PLY file ('ply' is not its first line)");
     while (true) {
       if (!nextLine(line)) failAtEnd("the header has no end_header");
       const std::vector<std::string> w = words(line);
@@ -156,7 +164,8 @@ private:
     const std::string& name = w.back();
     property.vertex_indices =
         property.list && elements_.back().name == "face" && (name == "vertex_indices" || name == "vertex_index");
-    if (property.vertex_indices && property.item.kind == PlyType::real) fail("a face's vertex indices must be integers");
+    if (property.vertex_indices && property.item.kind == PlyType::real)
+      fail("a face's vertex indices must be integers");
     elements_.back().properties.push_back(property);
   }
 
@@ -173,26 +182,26 @@ private:
         std::string_view line;
         do {
           if (!nextLine(line)) failEnded(element, i);
-          splitWords(line, values);
-        } while (values.empty());
+          splitWords(line, values_);
+        } while (values_.empty());
         std::size_t next = 0;
         const auto take = [&](const PlyType& type) {
-          if (next == values.size()) fail("too few values for " + element.name + " " + std::to_string(i + 1));
-          return number(values[next++], type);
+          if (next == values_.size()) fail("too few values for " + element.name + " " + std::to_string(i + 1));
+          return number(values_[next++], type);
         };
         for (const PlyProperty& property : element.properties) {
           if (!property.list) {
             take(property.item);
             continue;
           }
-          const double count = take(property.count);
+          const auto count = static_cast<long long>(take(property.count));  // an integer type's
           if (count < 0) fail("negative list count in " + element.name + " " + std::to_string(i + 1));
-          for (double k = 0; k < count; ++k) {
+          for (long long k = 0; k < count; ++k) {
             const double value = take(property.item);
             if (property.vertex_indices) checkIndex(element, i, static_cast<long long>(value));
           }
         }
-        if (next != values.size()) fail("too many values for " + element.name + " " + std::to_string(i + 1));
+        if (next != values_.size()) fail("too many values for " + element.name + " " + std::to_string(i + 1));
       }
     }
   }
@@ -252,7 +261,7 @@ private:
   std::string format_;
   std::vector<PlyElement> elements_;
   std::uint64_t vertices_ = 0;
-  std::vector<std::string_view> values;  // an ASCII line's, kept from line to line
+  std::vector<std::string_view> values_;  // an ASCII line's, kept from line to line
 };
 
 void appendMesh(const aiMesh& source, Mesh& mesh, bool& all_normals) {
