@@ -194,11 +194,11 @@ private:
             take(property.item);
             continue;
           }
-          const auto count = static_cast<long long>(take(property.count));  // an integer type's
+          const long long count = take(property.count);
           if (count < 0) fail("negative list count in " + element.name + " " + std::to_string(i + 1));
           for (long long k = 0; k < count; ++k) {
-            const double value = take(property.item);
-            if (property.vertex_indices) checkIndex(element, i, static_cast<long long>(value));
+            const long long value = take(property.item);
+            if (property.vertex_indices) checkIndex(element, i, value);
           }
         }
         if (next != values_.size()) fail("too many values for " + element.name + " " + std::to_string(i + 1));
@@ -206,13 +206,14 @@ private:
     }
   }
 
-  // A number of the type, whole words only (integers for integer types).
-  double number(std::string_view word, const PlyType& type) const {
-    double value = 0;
+  // The word read as a value of the type, whole words only: an integer
+  // type's value, or for a real type (whose values the check only reads) 0.
+  long long number(std::string_view word, const PlyType& type) const {
     long long integer = 0;
-    const bool read = type.kind == PlyType::real ? parseNumber(word, value) : parseNumber(word, integer);
+    double real = 0;
+    const bool read = type.kind == PlyType::real ? parseNumber(word, real) : parseNumber(word, integer);
     if (!read) fail("malformed number '" + std::string(word) + "'");
-    return type.kind == PlyType::real ? value : static_cast<double>(integer);
+    return integer;
   }
 
   // Values in the file's byte order, one element after another.
