@@ -15,12 +15,13 @@
 // mispredicted branch per event cost as much as the rest of the work. The
 // sweep first writes each position's running counts, then costs the
 // positions; classification and distribution write every event and advance
-// by what it is. Where the processor has AVX-512 these loops take eight
-// events at a time (KDTRACE_EVENT_VECTORS, sah_event.h), and the lists'
-// memory comes from a pool per builder.
+// by what it is. Where the processor has AVX2 these loops take eight
+// events at a time (event_lanes.h; classification only with AVX-512, which
+// scatters), and the lists' memory comes from a pool per builder.
 
 #include "accel/kd/kd_build_support.h"
 #include "accel/kd/kd_builder.h"
+#include "accel/kd/event_lanes.h"
 #include "accel/kd/sah_bins.h"
 #include "accel/kd/sah_event.h"
 #include "accel/kd/sah_positions.h"
@@ -433,32 +434,32 @@ private:
     const std::uint32_t plane = Event::keyOf(split.position);
     OneSided one_sided;
     const Event* e = list.begin();
-#if KDTRACE_EVENT_VECTORS
+#if KDTRACE_EVENT_SCATTER
     {
       const std::size_t n = list.size();
-      const __m256i plane_key = _mm256_set1_epi32(static_cast<int>(plane));
-      const __m256i below_fate = _mm256_set1_epi32(kBelow), above_fate = _mm256_set1_epi32(kAbove);
-      const __m256i both_fate = _mm256_set1_epi32(kBoth);
-      const __mmask8 in_plane_below = split.planar_below ? 0xff : 0;
+      const __m256i plane_key = lanes::broadcast(plane);
+      const __m256i below_fate = lanes::broadcast(kBelow), above_fate = lanes::broadcast(kAbove);
+      const __m256i both_fate = lanes::broadcast(kBoth);
+      const LaneMask in_plane_below = split.planar_below ? 0xffu : 0u;
       std::size_t i = 0;
       for (; i + 8 <= n; i += 8) {
         const EventLanes block(e + i);
         const __m256i key = block.positionKeys(), type = block.types(), triangle = block.triangles();
-        const __mmask8 before = _mm256_cmplt_epu32_mask(key, plane_key);
-        const __mmask8 at = _mm256_cmpeq_epi32_mask(key, plane_key);
-        const __mmask8 lying = _mm256_cmpeq_epi32_mask(type, _mm256_set1_epi32(kPlanar));
-        const __mmask8 is_end = _mm256_cmpeq_epi32_mask(type, _mm256_set1_epi32(kEnd));
-        const __mmask8 is_start = _mm256_cmpeq_epi32_mask(type, _mm256_set1_epi32(kStart));
-        const __mmask8 planar_below = before | (at & in_plane_below);
-        const __mmask8 below = (lying & planar_below) | (is_end & (before | at));
-        const __mmask8 above = (lying & ~planar_below) | (is_start & ~before);
+        const LaneMask before = lanes::below(key, plane_key);
+        const LaneMask at = lanes::equal(key, plane_key);
+        const LaneMask lying = lanes::equal(type, lanes::broadcast(kPlanar));
+        const LaneMask is_end = lanes::equal(type, lanes::broadcast(kEnd));
+        const LaneMask is_start = lanes::equal(type, lanes::broadcast(kStart));
+        const LaneMask planar_below = before | (at & in_plane_below);
+        const auto below = static_cast<__mmask8>((lying & planar_below) | (is_end & (before | at)));
+        const auto above = static_cast<__mmask8>((lying & ~planar_below) | (is_start & ~before));
         // A start marks its triangle above or on both sides, and the end
         // that follows it may mark it below: where both are in one vector,
         // the scatter writes the higher lane, the end, last.
         const __m256i fate = _mm256_mask_blend_epi32(below, _mm256_mask_blend_epi32(above, both_fate, above_fate), below_fate);
         _mm256_mask_i32scatter_epi32(fate_.data(), static_cast<__mmask8>(below | above | is_start), triangle, fate, 4);
-        one_sided.below += static_cast<std::size_t>(__builtin_popcount(below));
-        one_sided.above += static_cast<std::size_t>(__builtin_popcount(above));
+        one_sided.below += lanes::count(below);
+        one_sided.above += lanes::count(above);
       }
       e += i;
     }
@@ -481,7 +482,7 @@ private:
 
   // The triangles of the events that open one, a start or planar event
   // (each triangle once, in the list's order), count of them: all, or
-  // (Straddlers) those marked on both sides of the split. With AVX-512
+  // (Straddlers) those marked on both sides of the split. With AVX2
   // eight events at a time: the triangles (and their fates gathered)
   // packed together and stored whole, into the room left beyond the count.
   // Written into one list reused node after node (triangles_): the node
@@ -499,14 +500,10 @@ private:
       for (; i + 8 <= n; i += 8) {
         const EventLanes block(e + i);
         const __m256i triangle = block.triangles();
-        __mmask8 taken = _mm256_cmpneq_epi32_mask(block.types(), _mm256_set1_epi32(kEnd));
-        if constexpr (Straddlers) {
-          const __m256i fate = _mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), taken, triangle,
-                                                            reinterpret_cast<const int*>(fate_.data()), 4);
-          taken &= _mm256_cmpeq_epi32_mask(fate, _mm256_set1_epi32(kBoth));
-        }
-        _mm256_storeu_si256(reinterpret_cast<__m256i*>(triangles.data() + k), _mm256_maskz_compress_epi32(taken, triangle));
-        k += static_cast<std::size_t>(__builtin_popcount(taken));
+        LaneMask taken = lanes::notEqual(block.types(), lanes::broadcast(kEnd));
+        if constexpr (Straddlers) taken &= lanes::equal(lanes::gather(fate_.data(), triangle, taken), lanes::broadcast(kBoth));
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(triangles.data() + k), lanes::pack(taken, triangle));
+        k += lanes::count(taken);
       }
       e += i;
     }
@@ -537,23 +534,17 @@ private:
 #if KDTRACE_EVENT_VECTORS
       {
         const std::size_t n = events[axis].size();
-        const __m256i start_shift = _mm256_set1_epi32(keptBit(axis, false, 0));
-        const __m256i end_shift = _mm256_set1_epi32(keptBit(axis, true, 0));
-        const __m256i one = _mm256_set1_epi32(1), two = _mm256_set1_epi32(2);
+        const __m256i start_shift = lanes::broadcast(keptBit(axis, false, 0));
+        const __m256i end_shift = lanes::broadcast(keptBit(axis, true, 0));
+        const __m256i one = lanes::broadcast(1), two = lanes::broadcast(2);
         std::size_t i = 0;
         for (; i + 8 <= n; i += 8) {
           const EventLanes block(e + i);
-          const __mmask8 is_end = _mm256_cmpeq_epi32_mask(block.types(), _mm256_set1_epi32(kEnd));
-          const __m256i fate = _mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), 0xff, block.triangles(),
-                                                            reinterpret_cast<const int*>(fate_.data()), 4);
-          const __m256i shift = _mm256_mask_blend_epi32(is_end, start_shift, end_shift);
-          const __m256i kept = _mm256_srlv_epi32(fate, shift);
-          const __mmask8 to_below = _mm256_test_epi32_mask(kept, one);
-          const __mmask8 to_above = _mm256_test_epi32_mask(kept, two);
-          _mm512_storeu_si512(b, _mm512_maskz_compress_epi64(to_below, block.events));
-          _mm512_storeu_si512(a, _mm512_maskz_compress_epi64(to_above, block.events));
-          b += __builtin_popcount(to_below);
-          a += __builtin_popcount(to_above);
+          const __m256i is_end = _mm256_cmpeq_epi32(block.types(), lanes::broadcast(kEnd));
+          const __m256i fate = lanes::gather(fate_.data(), block.triangles(), 0xffu);
+          const __m256i kept = _mm256_srlv_epi32(fate, _mm256_blendv_epi8(start_shift, end_shift, is_end));
+          b += block.storeTaken(b, lanes::anyOf(kept, one));
+          a += block.storeTaken(a, lanes::anyOf(kept, two));
         }
         e += i;
       }
@@ -729,15 +720,23 @@ private:
   // Sorts the fresh events and merges them into the sorted list in place,
   // from the back (the list has room for them). No two events are equal: a
   // straddler's fresh events are those of its part the list does not hold.
+  // Which list the next event comes from is chosen without a branch (it
+  // cannot be predicted); once the list's own are all placed, the fresh
+  // ones left go before them.
   static void mergeInto(EventList& fresh, EventList& list) {
     std::sort(fresh.data(), fresh.data() + fresh.size());
-    std::size_t i = list.size(), j = fresh.size();
+    std::size_t i = list.size(), j = fresh.size(), k = i + j;
     Event* out = list.data();
-    list.resize(i + j);
-    for (std::size_t k = i + j; j > 0;) {
-      if (i > 0 && fresh[j - 1] < out[i - 1]) out[--k] = out[--i];
-      else out[--k] = fresh[--j];
+    list.resize(k);
+    while (i > 0 && j > 0) {
+      const Event& own = out[i - 1];
+      const Event& added = fresh[j - 1];
+      const bool from_list = added < own;
+      out[--k] = *(from_list ? &own : &added);
+      i -= from_list;
+      j -= !from_list;
     }
+    std::copy(fresh.begin(), fresh.begin() + j, out);
   }
 
   const TriangleSoup& soup_;

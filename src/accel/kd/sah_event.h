@@ -13,8 +13,6 @@
 #include <memory_resource>
 #include <utility>
 
-#include <immintrin.h>
-
 namespace kdtrace {
 
 enum EventType : std::uint8_t { kEnd = 0, kPlanar = 1, kStart = 2 };
@@ -66,33 +64,6 @@ private:
   std::uint64_t key_;
 };
 static_assert(sizeof(Event) == 8, "events are eight bytes");
-
-// The SAH build's loops over events take eight at a time where the
-// processor has AVX-512 (F and VL), each with a scalar twin for the rest
-// and for a list's last few.
-#if defined(__AVX512F__) && defined(__AVX512VL__)
-#define KDTRACE_EVENT_VECTORS 1
-#else
-#define KDTRACE_EVENT_VECTORS 0
-#endif
-
-#if KDTRACE_EVENT_VECTORS
-// Eight events (one 64-byte load) and their parts in 32-bit lanes. The
-// zero-masked forms of the conversions: GCC 12 warns of the others'
-// undefined lanes.
-struct EventLanes {
-  __m512i events;
-
-  explicit EventLanes(const Event* first) : events(_mm512_loadu_si512(first)) {}
-
-  __m256i positionKeys() const { return _mm512_maskz_cvtepi64_epi32(0xff, _mm512_maskz_srli_epi64(0xff, events, 32)); }
-  __m256i types() const { return _mm256_srli_epi32(lowHalves(), Event::kTypeShift); }
-  __m256i triangles() const { return _mm256_and_si256(lowHalves(), _mm256_set1_epi32(Event::kTriangleLimit - 1)); }
-
-private:
-  __m256i lowHalves() const { return _mm512_maskz_cvtepi64_epi32(0xff, events); }
-};
-#endif
 
 // A node's events on one axis, in order: a buffer allocated once with room
 // for all that can come, filled without the checks of growing a vector and

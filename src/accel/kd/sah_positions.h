@@ -9,6 +9,7 @@
 // The counts are kept as arrays, one per figure (structure of arrays), so
 // that the sweep's loop over positions reads each with vector loads.
 
+#include "accel/kd/event_lanes.h"
 #include "accel/kd/sah_event.h"
 
 #include <cstddef>
@@ -122,8 +123,7 @@ inline std::size_t PositionCounts::tallyScalar(const EventList& events, Progress
 // together and stored whole (the arrays have a vector's room beyond).
 inline PositionCounts::Progress PositionCounts::tallyVectors(const EventList& events) {
   const std::size_t n = events.size();
-  const __m256i zero = _mm256_setzero_si256(), one = _mm256_set1_epi32(1), field = _mm256_set1_epi32(0x3ff);
-  const __m256i last_lane = _mm256_set1_epi32(7);
+  const __m256i zero = _mm256_setzero_si256(), one = lanes::broadcast(1), field = lanes::broadcast(0x3ff);
   __m256i started = zero, planar = zero, ended = zero;  // the counts before the block, in every lane
   std::size_t i = 0, out = 1;
   for (; i + 8 < n; i += 8) {
@@ -138,24 +138,24 @@ inline PositionCounts::Progress PositionCounts::tallyVectors(const EventList& ev
     const __m256i is_ended = _mm256_sub_epi32(one, _mm256_srli_epi32(type, 1));
     __m256i sums = _mm256_or_si256(is_started, _mm256_or_si256(_mm256_slli_epi32(is_planar, 10),
                                                                  _mm256_slli_epi32(is_ended, 20)));
-    sums = _mm256_add_epi32(sums, _mm256_alignr_epi32(sums, zero, 7));
-    sums = _mm256_add_epi32(sums, _mm256_alignr_epi32(sums, zero, 6));
-    sums = _mm256_add_epi32(sums, _mm256_alignr_epi32(sums, zero, 4));
+    sums = _mm256_add_epi32(sums, lanes::shiftUp<1>(sums));
+    sums = _mm256_add_epi32(sums, lanes::shiftUp<2>(sums));
+    sums = _mm256_add_epi32(sums, lanes::shiftUp<4>(sums));
     const __m256i started_through = _mm256_add_epi32(started, _mm256_and_si256(sums, field));
     const __m256i planar_through = _mm256_add_epi32(planar, _mm256_and_si256(_mm256_srli_epi32(sums, 10), field));
     const __m256i ended_through = _mm256_add_epi32(ended, _mm256_srli_epi32(sums, 20));
-    const __mmask8 last = _mm256_cmpneq_epu32_mask(key, next_key);
-    const auto store = [&](std::uint32_t* array, __m256i lanes) {
-      _mm256_storeu_si256(reinterpret_cast<__m256i*>(array + out), _mm256_maskz_compress_epi32(last, lanes));
+    const LaneMask last = lanes::notEqual(key, next_key);
+    const auto store = [&](std::uint32_t* array, __m256i counts) {
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(array + out), lanes::pack(last, counts));
     };
     store(key_, key);
     store(started_, started_through);
     store(planar_, planar_through);
     store(ended_, ended_through);
-    out += static_cast<std::size_t>(__builtin_popcount(last));
-    started = _mm256_permutexvar_epi32(last_lane, started_through);
-    planar = _mm256_permutexvar_epi32(last_lane, planar_through);
-    ended = _mm256_permutexvar_epi32(last_lane, ended_through);
+    out += lanes::count(last);
+    started = lanes::lastLane(started_through);
+    planar = lanes::lastLane(planar_through);
+    ended = lanes::lastLane(ended_through);
   }
   const auto lane = [](__m256i counts) { return static_cast<std::uint32_t>(_mm256_cvtsi256_si32(counts)); };
   return {i, out, lane(started), lane(planar), lane(ended)};
