@@ -27,13 +27,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <stdexcept>
-#include <type_traits>
-#include <utility>
 #include <fstream>
 #include <functional>
 #include <iostream>
+#include <map>
 #include <memory>
+#include <stdexcept>
+#include <type_traits>
+#include <utility>
 
 namespace kdtrace {
 namespace {
@@ -94,11 +95,24 @@ struct Measurement {
   ImageCounts counts{};
 };
 
+// The processor's name, and what a virtual machine's name may hide (a KVM
+// guest calls every generation of AMD's "AMD EPYC"): its family and model,
+// and the widest vector instructions it has, which the engine's fastest
+// paths use.
 std::string cpuName() {
   std::ifstream cpuinfo("/proc/cpuinfo");
-  for (std::string line; std::getline(cpuinfo, line);)
-    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-  return "unknown CPU";
+  std::map<std::string, std::string> fields;
+  for (std::string line; std::getline(cpuinfo, line) && !line.empty();) {
+    const std::size_t colon = line.find(':');
+    if (colon == std::string::npos) continue;
+    const std::size_t key_end = line.find_last_not_of(" \t", colon - 1);
+    fields[line.substr(0, key_end == std::string::npos ? 0 : key_end + 1)] = line.substr(std::min(line.size(), colon + 2));
+  }
+  if (fields.count("model name") == 0) return "unknown CPU";
+  const std::string flags = " " + fields["flags"] + " ";
+  const auto has = [&](const char* flag) { return flags.find(std::string(" ") + flag + " ") != std::string::npos; };
+  const char* vectors = has("avx512vl") ? "AVX-512" : has("avx2") ? "AVX2" : has("avx") ? "AVX" : "SSE";
+  return fields["model name"] + " (family " + fields["cpu family"] + ", model " + fields["model"] + ", " + vectors + ")";
 }
 
 bool contains(const std::vector<std::string>& names, const std::string& name) {

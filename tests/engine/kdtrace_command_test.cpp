@@ -167,6 +167,12 @@ TEST_F(KdtraceCommand, BenchReportsEverySystemsFigures) {
   EXPECT_FLOAT_EQ(bench["accelerator"]["intersection_cost"].get<float>(), 1.0f);
   EXPECT_FLOAT_EQ(scene["intersection_cost"].get<float>(), 1.0f);
   EXPECT_EQ(bench["test"], "moller-trumbore");
+  // The processor named with its family, model and vector instructions
+  // (a virtual machine's name may not tell its generation).
+  const std::string cpu = bench["cpu"];
+  EXPECT_NE(cpu.find(" (family "), std::string::npos) << cpu;
+  EXPECT_NE(cpu.find(", model "), std::string::npos) << cpu;
+  EXPECT_TRUE(cpu.find("AVX") != std::string::npos || cpu.find("SSE") != std::string::npos) << cpu;
 }
 
 // The quickest tree is a preset of render's too, its costs the scene's.
