@@ -19,9 +19,9 @@
 // events at a time (event_lanes.h; classification only with AVX-512, which
 // scatters), and the lists' memory comes from a pool per builder.
 
+#include "accel/kd/event_lanes.h"
 #include "accel/kd/kd_build_support.h"
 #include "accel/kd/kd_builder.h"
-#include "accel/kd/event_lanes.h"
 #include "accel/kd/sah_bins.h"
 #include "accel/kd/sah_event.h"
 #include "accel/kd/sah_positions.h"
