@@ -1,5 +1,7 @@
 #include "bench/embree_scene.h"
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <limits>
 #include <stdexcept>
@@ -18,6 +20,14 @@ void setRay(const Ray& ray, float t_max, float& ox, float& oy, float& oz, float&
   dz = ray.direction.z;
   tnear = 0;
   tfar = t_max;
+}
+
+// Embree's memory monitor: adds each allocation's bytes, and each free's
+// (negative), to the total it is given. Embree may call it from several
+// threads at once.
+bool countBytes(void* total, ssize_t bytes, bool /*post*/) {
+  static_cast<std::atomic<long long>*>(total)->fetch_add(bytes, std::memory_order_relaxed);
+  return true;
 }
 
 }  // namespace
@@ -44,8 +54,12 @@ EmbreeScene::EmbreeScene(const Mesh& mesh, int threads) {
   rtcCommitGeometry(geometry);
   rtcAttachGeometry(scene_, geometry);
   rtcReleaseGeometry(geometry);
+  std::atomic<long long> bytes{0};
+  rtcSetDeviceMemoryMonitorFunction(device_, countBytes, &bytes);
   rtcCommitScene(scene_);
   build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  rtcSetDeviceMemoryMonitorFunction(device_, nullptr, nullptr);
+  bvh_bytes_ = static_cast<std::size_t>(std::max(0LL, bytes.load()));
 }
 
 EmbreeScene::~EmbreeScene() {

@@ -20,11 +20,16 @@ public:
 
   RTCScene scene() const { return scene_; }
   double buildSeconds() const { return build_seconds_; }
+  // The memory the build left allocated (its BVH and the triangles as it
+  // stores them, not the vertex and index buffers it was given), as
+  // Embree's memory monitor reports it.
+  std::size_t bvhBytes() const { return bvh_bytes_; }
 
 private:
   RTCDevice device_;
   RTCScene scene_;
   double build_seconds_ = 0;
+  std::size_t bvh_bytes_ = 0;
 };
 
 class EmbreeSingleQueries {

@@ -273,6 +273,9 @@ nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments&
     result["tree_bytes_per_triangle"] = double(engines.front()->tree().bytes()) / double(soup.size());
     result["intersection_cost"] = engine_options.intersection_cost;
   }
+#ifdef KDTRACE_HAVE_EMBREE
+  if (with_embree) result["embree_bytes_per_triangle"] = double(embree.front()->bvhBytes()) / double(soup.size());
+#endif
   for (const Measurement& m : measurements) {
     const double seconds = median(m.times);
     const double rays = double(size) * size + double(m.counts.hits);
@@ -299,6 +302,8 @@ void printScene(const nlohmann::ordered_json& s) {
   if (s.contains("tree_bytes_per_triangle"))
     std::printf("; tree %.1f bytes per triangle, intersection cost %g", s["tree_bytes_per_triangle"].get<double>(),
                 s["intersection_cost"].get<double>());
+  if (s.contains("embree_bytes_per_triangle"))
+    std::printf("; Embree's BVH %.1f bytes per triangle", s["embree_bytes_per_triangle"].get<double>());
   std::printf("\n");
   std::printf("  %-13s %-8s %7s %9s %10s %9s %9s %9s %8s\n", "system", "rays", "threads", "build s", "trace ms",
               "Mrays/s", "hits", "occluded", "/ embree");

@@ -154,6 +154,14 @@ TEST_F(KdtraceCommand, BenchReportsEverySystemsFigures) {
     if (!bench["embree"].is_null()) EXPECT_TRUE(r.contains("ratio_to_embree"));
   }
   EXPECT_EQ(engine_rows, 6);  // single rays, 4- and 8-wide packets, 1 and 2 threads
+  // Both structures' memory: the tree's, and Embree's as its memory
+  // monitor counts it (some tens of bytes a triangle).
+  EXPECT_GT(scene["tree_bytes_per_triangle"].get<double>(), 20);
+  if (!bench["embree"].is_null()) {
+    EXPECT_GT(scene["embree_bytes_per_triangle"].get<double>(), 20);
+    EXPECT_LT(scene["embree_bytes_per_triangle"].get<double>(), 500);
+    EXPECT_NE(result.out.find("Embree's BVH"), std::string::npos) << result.out;
+  }
   EXPECT_NE(result.out.find("teapot: 6320 triangles"), std::string::npos) << result.out;
   // By default the quickest tree: fast without its refinement beyond the
   // greedy SAH, with a larger empty bonus and leaf blocks of eight, a
