@@ -79,6 +79,8 @@ set_target_properties(kdtrace PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY
 # the engine alone (scripts/bench installs it).
 find_package(Threads REQUIRED)
 target_link_libraries(kdtrace PRIVATE Threads::Threads)
+# The bench names the instruction set the engine was built for.
+target_compile_definitions(kdtrace PRIVATE KDTRACE_ARCH_NAME="${KDTRACE_ARCH}")
 find_package(embree 3 CONFIG QUIET)
 if(embree_FOUND)
   target_sources(kdtrace PRIVATE src/bench/embree_scene.cpp)

@@ -115,6 +115,23 @@ std::string cpuName() {
   return fields["model name"] + " (family " + fields["cpu family"] + ", model " + fields["model"] + ", " + vectors + ")";
 }
 
+// What the engine was compiled for: the build's -march and the widest
+// vector paths compiled in (a build for an older processor takes the
+// slower paths on a newer one).
+std::string engineBuild() {
+#ifndef KDTRACE_ARCH_NAME
+#define KDTRACE_ARCH_NAME "the compiler's default"
+#endif
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+  const char* vectors = "AVX-512";
+#elif defined(__AVX2__)
+  const char* vectors = "AVX2";
+#else
+  const char* vectors = "AVX";
+#endif
+  return std::string("-march=") + KDTRACE_ARCH_NAME + ", " + vectors + " paths";
+}
+
 bool contains(const std::vector<std::string>& names, const std::string& name) {
   return std::find(names.begin(), names.end(), name) != names.end();
 }
@@ -440,6 +457,7 @@ nlohmann::ordered_json benchHeader(const BenchArguments& a) {
   nlohmann::ordered_json all;
   all["cpu"] = cpuName();
   all["cores"] = std::thread::hardware_concurrency();
+  all["engine_build"] = engineBuild();
   all["runs"] = a.runs;
   all["accelerator"] = configuration(a.choice);
   all["test"] = a.test;
@@ -679,9 +697,10 @@ void run(const BenchArguments& a) {
   nlohmann::ordered_json all = benchHeader(a);
   // The configuration of a scene of no triangles: a preset whose costs
   // depend on the scene's size gives each scene's cost in its heading.
-  std::printf("kdtrace bench on %s, %u cores; medians of %d runs; kdtrace %s, test %s: %s\n",
-              all["cpu"].get<std::string>().c_str(), all["cores"].get<unsigned>(), a.runs, a.choice.name.c_str(),
-              a.test.c_str(), all["accelerator"].dump().c_str());
+  std::printf("kdtrace bench on %s, %u cores; kdtrace built for %s; medians of %d runs; kdtrace %s, test %s: %s\n",
+              all["cpu"].get<std::string>().c_str(), all["cores"].get<unsigned>(),
+              all["engine_build"].get<std::string>().c_str(), a.runs, a.choice.name.c_str(), a.test.c_str(),
+              all["accelerator"].dump().c_str());
   studyScenes(a, std::move(all), benchScene, printScene);
 }
 

@@ -181,6 +181,10 @@ TEST_F(KdtraceCommand, BenchReportsEverySystemsFigures) {
   EXPECT_NE(cpu.find(" (family "), std::string::npos) << cpu;
   EXPECT_NE(cpu.find(", model "), std::string::npos) << cpu;
   EXPECT_TRUE(cpu.find("AVX") != std::string::npos || cpu.find("SSE") != std::string::npos) << cpu;
+  // And what the engine was built for.
+  const std::string build = bench["engine_build"];
+  EXPECT_EQ(build.rfind("-march=", 0), 0u) << build;
+  EXPECT_NE(build.find("AVX"), std::string::npos) << build;
 }
 
 // The quickest tree is a preset of render's too, its costs the scene's.
