@@ -36,6 +36,11 @@
 #include <type_traits>
 #include <utility>
 
+// The -march the build was given (CMakeLists.txt's KDTRACE_ARCH).
+#ifndef KDTRACE_ARCH_NAME
+#define KDTRACE_ARCH_NAME "the compiler's default"
+#endif
+
 namespace kdtrace {
 namespace {
 
@@ -119,9 +124,6 @@ std::string cpuName() {
 // vector paths compiled in (a build for an older processor takes the
 // slower paths on a newer one).
 std::string engineBuild() {
-#ifndef KDTRACE_ARCH_NAME
-#define KDTRACE_ARCH_NAME "the compiler's default"
-#endif
 #if defined(__AVX512F__) && defined(__AVX512VL__)
   const char* vectors = "AVX-512";
 #elif defined(__AVX2__)
