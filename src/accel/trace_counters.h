@@ -12,12 +12,16 @@ struct TraceCounts {
   std::uint64_t intersections_found = 0;  // tests that reported a hit
   std::uint64_t traversal_steps = 0;      // inner nodes visited
   std::uint64_t leaves_visited = 0;       // leaves visited
+  // Of the steps: the blocks of eight leaf boxes tested in leaf clusters
+  // (each block a step), the rest being the tree's own nodes.
+  std::uint64_t cluster_box_blocks = 0;
 
   TraceCounts& operator+=(const TraceCounts& o) {
     intersection_tests += o.intersection_tests;
     intersections_found += o.intersections_found;
     traversal_steps += o.traversal_steps;
     leaves_visited += o.leaves_visited;
+    cluster_box_blocks += o.cluster_box_blocks;
     return *this;
   }
 
@@ -26,6 +30,7 @@ struct TraceCounts {
     intersections_found -= o.intersections_found;
     traversal_steps -= o.traversal_steps;
     leaves_visited -= o.leaves_visited;
+    cluster_box_blocks -= o.cluster_box_blocks;
     return *this;
   }
 };
@@ -38,6 +43,11 @@ struct Counter {
   void found() { ++counts.intersections_found; }
   void step() { ++counts.traversal_steps; }
   void leaf() { ++counts.leaves_visited; }
+  // A step that tests a cluster's block of leaf boxes.
+  void boxBlock() {
+    ++counts.traversal_steps;
+    ++counts.cluster_box_blocks;
+  }
 };
 
 template <>
@@ -48,6 +58,7 @@ struct Counter<false> {
   void found() {}
   void step() {}
   void leaf() {}
+  void boxBlock() {}
 };
 
 }  // namespace kdtrace

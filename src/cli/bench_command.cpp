@@ -545,6 +545,7 @@ nlohmann::ordered_json kindRow(const std::string& kind, const char* unit, std::s
   if (compared) j["embree_ns"] = f.embree / n * 1e9;
   if (!counted) return j;
   j["steps"] = double(f.counts.traversal_steps) / n;
+  j["box_blocks"] = double(f.counts.cluster_box_blocks) / n;
   j["leaves"] = double(f.counts.leaves_visited) / n;
   j["tests"] = double(f.counts.intersection_tests) / n;
   return j;
@@ -645,8 +646,8 @@ nlohmann::ordered_json kindsOfScene(const BenchScene& scene, const BenchArgument
 void printKinds(const nlohmann::ordered_json& s) {
   std::printf("\n%s: %s triangles\n", s["scene"].get<std::string>().c_str(),
               std::to_string(s["triangles"].get<std::size_t>()).c_str());
-  std::printf("  %-26s %8s %11s %11s %9s %8s %7s %7s\n", "kind (per ray or packet)", "number", "kdtrace ns",
-              "embree ns", "/ embree", "steps", "leaves", "tests");
+  std::printf("  %-26s %8s %11s %11s %9s %8s %7s %7s %7s\n", "kind (per ray or packet)", "number", "kdtrace ns",
+              "embree ns", "/ embree", "steps", "boxes", "leaves", "tests");
   const auto figure = [](const nlohmann::ordered_json& k, const char* key, const char* format) {
     char text[24] = "-";
     if (k.contains(key)) std::snprintf(text, sizeof text, format, k[key].get<double>());
@@ -660,10 +661,10 @@ void printKinds(const nlohmann::ordered_json& s) {
       ratio = text;
     }
     const std::size_t number = (k.contains("rays") ? k["rays"] : k["packets"]).get<std::size_t>();
-    std::printf("  %-26s %8zu %11s %11s %9s %8s %7s %7s\n", k["kind"].get<std::string>().c_str(), number,
+    std::printf("  %-26s %8zu %11s %11s %9s %8s %7s %7s %7s\n", k["kind"].get<std::string>().c_str(), number,
                 figure(k, "kdtrace_ns", "%.1f").c_str(), figure(k, "embree_ns", "%.1f").c_str(), ratio.c_str(),
-                figure(k, "steps", "%.2f").c_str(), figure(k, "leaves", "%.2f").c_str(),
-                figure(k, "tests", "%.2f").c_str());
+                figure(k, "steps", "%.2f").c_str(), figure(k, "box_blocks", "%.2f").c_str(),
+                figure(k, "leaves", "%.2f").c_str(), figure(k, "tests", "%.2f").c_str());
   }
 }
 
@@ -749,8 +750,8 @@ void addBenchCommand(CLI::App& app) {
   command->add_flag("--by-kind", a->by_kind,
                     "instead: each image split by kind of ray (single primary rays missing the scene's box, "
                     "missing inside it, hitting; shadow rays reaching the light, occluded; primary and shadow "
-                    "packets of the --modes), each kind timed apart, one thread, with kdtrace's steps, leaves and "
-                    "tests per single ray");
+                    "packets of the --modes), each kind timed apart, one thread, with kdtrace's steps (of them the "
+                    "clusters' blocks of leaf boxes), leaves and tests per single ray");
   command->add_option("--test", a->test,
                       "the engine's ray/triangle test: moller-trumbore (the one the leaf blocks use) or optimized "
                       "(the course's)")

@@ -68,6 +68,7 @@ nlohmann::ordered_json toJson(const RenderReport& r) {
   j["intersections_found"] = total.intersections_found;
   j["traversal_steps"] = total.traversal_steps;
   j["leaves_visited"] = total.leaves_visited;
+  j["cluster_box_blocks"] = total.cluster_box_blocks;
   j["primary_intersection_tests"] = s.primary.intersection_tests;
   j["primary_intersections_found"] = s.primary.intersections_found;
   j["primary_traversal_steps"] = s.primary.traversal_steps;
@@ -116,6 +117,11 @@ void printTable(const RenderReport& r, std::ostream& out) {
       {"intersections found", grouped(total.intersections_found)},
       {"traversal steps", grouped(total.traversal_steps) + "  (" + fixed(total.traversal_steps / rays, 2) + " per ray)"},
       {"leaves visited", grouped(total.leaves_visited)},
+  });
+  if (total.cluster_box_blocks > 0)
+    rows.push_back({"cluster box blocks", grouped(total.cluster_box_blocks) +
+                                              "  (of the steps: blocks of eight leaf boxes tested)"});
+  rows.insert(rows.end(), {
       {"trace time", fixed(s.trace_seconds * 1000, 1) + " ms, " + std::to_string(r.threads) +
                          (r.threads > 1 ? " threads" : " thread") +
                          (r.repeats > 1 ? "  (median of " + std::to_string(r.repeats) + ")" : "")},

@@ -238,6 +238,9 @@ TEST_F(KdtraceCommand, LeafClustersTakeSingleRaysInFewerSteps) {
   EXPECT_EQ(with["intersection_tests"], 1186075);
   EXPECT_EQ(without["leaves_visited"], 51142);
   EXPECT_EQ(with["leaves_visited"], 50955);
+  // Of the steps with clusters, the blocks of leaf boxes they test.
+  EXPECT_EQ(without["cluster_box_blocks"], 0);
+  EXPECT_EQ(with["cluster_box_blocks"], 201618);
   EXPECT_GT(with["tree_bytes"], without["tree_bytes"]);
   EXPECT_EQ(without["leaf_clusters"], 0);
   EXPECT_EQ(without["cluster_nodes"], 0);
@@ -336,11 +339,12 @@ TEST_F(KdtraceCommand, BenchByKindSplitsTheImagesRays) {
   EXPECT_FALSE(flat_kinds[2].contains("kdtrace_ns"));
   EXPECT_NE(flat.out.find("primary, hits"), std::string::npos) << flat.out;
   std::uint64_t rays[5];
-  double steps = 0, tests = 0, leaves = 0, primary_steps = 0, primary_tests = 0;
+  double steps = 0, box_blocks = 0, tests = 0, leaves = 0, primary_steps = 0, primary_tests = 0;
   for (std::size_t k = 0; k < 5; ++k) {
     rays[k] = kinds[k]["rays"].get<std::uint64_t>();
     const double n = double(rays[k]);
     steps += kinds[k]["steps"].get<double>() * n;
+    box_blocks += kinds[k]["box_blocks"].get<double>() * n;
     tests += kinds[k]["tests"].get<double>() * n;
     leaves += kinds[k]["leaves"].get<double>() * n;
     if (k == 2) primary_steps = steps, primary_tests = tests;  // the three primary kinds
@@ -370,6 +374,7 @@ TEST_F(KdtraceCommand, BenchByKindSplitsTheImagesRays) {
   EXPECT_DOUBLE_EQ(std::round(primary_steps), image["primary_traversal_steps"].get<double>());
   EXPECT_DOUBLE_EQ(std::round(primary_tests), image["primary_intersection_tests"].get<double>());
   EXPECT_DOUBLE_EQ(std::round(steps), image["traversal_steps"].get<double>());
+  EXPECT_DOUBLE_EQ(std::round(box_blocks), image["cluster_box_blocks"].get<double>());
   EXPECT_DOUBLE_EQ(std::round(tests), image["intersection_tests"].get<double>());
   EXPECT_DOUBLE_EQ(std::round(leaves), image["leaves_visited"].get<double>());
 }

@@ -356,7 +356,7 @@ private:
     alignas(32) float t_enter[32];
     std::uint32_t met = 0;
     for (std::uint32_t b = 0; b * kWidth < cluster.leaves; ++b) {
-      context.counter.step();
+      context.counter.boxBlock();
       Lanes8 t;
       met |= static_cast<std::uint32_t>(blocks[b].intersect(ray, t_max, t)) << (kWidth * b);
       t.store(t_enter + kWidth * b);
