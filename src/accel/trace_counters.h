@@ -46,7 +46,7 @@ struct Counter {
   void leaf() { ++counts.leaves_visited; }
   // A step that tests a cluster's block of leaf boxes.
   void boxBlock() {
-    ++counts.traversal_steps;
+    step();
     ++counts.cluster_box_blocks;
   }
 };

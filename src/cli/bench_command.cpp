@@ -4,6 +4,7 @@
 // hit. The systems take turns run after run, so that the machine's changing
 // load spreads over all of them, and each figure is the median of the runs.
 
+#include "accel/kd/event_lanes.h"
 #include "bench/engine_packet_worker.h"
 #include "bench/engine_queries.h"
 #include "bench/parallel_tracer.h"
@@ -121,16 +122,11 @@ std::string cpuName() {
 }
 
 // What the engine was compiled for: the build's -march and the widest
-// vector paths compiled in (a build for an older processor takes the
-// slower paths on a newer one).
+// vector paths compiled in, those event_lanes.h chooses (the engine's only
+// paths that depend on the instruction set; a build for an older processor
+// takes the slower ones on a newer one).
 std::string engineBuild() {
-#if defined(__AVX512F__) && defined(__AVX512VL__)
-  const char* vectors = "AVX-512";
-#elif defined(__AVX2__)
-  const char* vectors = "AVX2";
-#else
-  const char* vectors = "AVX";
-#endif
+  const char* vectors = KDTRACE_EVENT_SCATTER ? "AVX-512" : KDTRACE_EVENT_VECTORS ? "AVX2" : "AVX";
   return std::string("-march=") + KDTRACE_ARCH_NAME + ", " + vectors + " paths";
 }
 
