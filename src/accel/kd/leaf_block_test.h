@@ -36,6 +36,12 @@ bool testLeafBlocks(const KdTree& tree, TriangleRun run, const MollerTrumboreTes
   const std::uint32_t end = run.first + run.count;
   for (std::uint32_t first = run.first; first < end; first += kWidth) {
     counter.tests(std::min(kWidth, end - first));
+    // A hit lane's triangle index lies in another array, a line the caches
+    // seldom hold on large scenes; asked for only once the block's test
+    // has found the hit, its miss stalled the trace (the 1.6 M teapot's
+    // single rays 0.92 of the time with it fetched here, alongside the
+    // block). Any-hit queries never read it.
+    if (!AnyHit) __builtin_prefetch(&tree.triangle_indices[first]);
     Lanes t, u, v;
     const int mask = blocks[first / kWidth].intersect(ray.lanes(Lanes()), t_max, t, u, v);
     if (mask == 0) continue;
