@@ -39,7 +39,7 @@ bool testLeafBlocks(const KdTree& tree, TriangleRun run, const MollerTrumboreTes
     // A hit lane's triangle index lies in another array, a line the caches
     // seldom hold on large scenes; asked for only once the block's test
     // has found the hit, its miss stalled the trace (the 1.6 M teapot's
-    // single rays 0.92 of the time with it fetched here, alongside the
+    // single rays 0.92 to 0.94 of the time with it fetched here, with the
     // block). Any-hit queries never read it.
     if (!AnyHit) __builtin_prefetch(&tree.triangle_indices[first]);
     Lanes t, u, v;
