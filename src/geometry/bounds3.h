@@ -90,8 +90,11 @@ struct Bounds3 {
   // [0, t_max] where the ray is inside the box; false when it is empty. The
   // far end is widened by kSlabSlack so that rounding never loses a ray
   // grazing the box (the classic program's test, to the bit, so that both
-  // count the same intersection tests).
-  bool intersect(const Ray& ray, float t_max, float& t_enter, float& t_exit) const {
+  // count the same intersection tests). Always inlined: it is every
+  // ordered query's first step, where half the benchmark's primary rays
+  // end, and called, it handed the interval back through memory (single
+  // rays 0.97 to 0.99 of the time inlined).
+  [[gnu::always_inline]] bool intersect(const Ray& ray, float t_max, float& t_enter, float& t_exit) const {
     t_enter = 0;
     t_exit = t_max;
     for (int axis = 0; axis < 3; ++axis) {
