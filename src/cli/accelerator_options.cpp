@@ -53,7 +53,7 @@ void addAcceleratorOptions(CLI::App& command, AcceleratorArguments& a) {
       ->check(CLI::Range(0, 32));
   command.add_option("--packet-clusters", a.packet_clusters,
                      "packets of at most this many rays (4 or 8) search the leaf clusters ray by ray, walking only "
-                     "the tree above them (0: none; quickest: 4 from 2^19 triangles, 8 from 2^20)")
+                     "the tree above them (0: none; quickest: 4 from 2^16 triangles, 8 from 2^20)")
       ->check(CLI::IsMember({0, 4, 8}));
   command.add_option("--ropes", a.ropes,
                      "1: ropes between the cells above the leaf clusters; a single ray starting inside the scene (a "

@@ -326,6 +326,7 @@ TEST(KdStructure, LeafClustersStandForSmallSubtrees) {
       const KdTree tree = buildKdTree(scene.soup, options);
       options.leaf_cluster_size = 0;
       options.cluster_ropes = false;  // ropes join the cells above clusters
+      options.packet_cluster_width = 0;  // packets search clusters only where there are some
       const KdTree plain = buildKdTree(scene.soup, options);
       expectSameTree(tree, plain);
       EXPECT_TRUE(plain.cluster_nodes.empty() && plain.cluster_blocks.empty());

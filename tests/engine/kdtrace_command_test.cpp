@@ -203,10 +203,10 @@ TEST_F(KdtraceCommand, RendersWithTheQuickestTree) {
   ASSERT_EQ(large.exit_code, 0) << large.err;
   EXPECT_GE(json("l.json")["triangles"].get<std::size_t>(), kQuickestLargeScene);
   EXPECT_FLOAT_EQ(json("l.json")["accelerator"]["intersection_cost"].get<float>(), 0.5f);
-  // Packets of four search the clusters ray by ray from 2^19 triangles on,
+  // Packets of four search the clusters ray by ray from 2^16 triangles on,
   // of eight from 2^20, where the preset has clusters.
   EXPECT_EQ(a["packet_cluster_width"], 0);
-  EXPECT_EQ(json("l.json")["accelerator"]["packet_cluster_width"], 0);
+  EXPECT_EQ(json("l.json")["accelerator"]["packet_cluster_width"], 4);
   EXPECT_EQ(quickestOptions(kQuickestClusterPackets4 - 1).packet_cluster_width, 0u);
   EXPECT_EQ(quickestOptions(kQuickestClusterPackets4).packet_cluster_width, 4u);
   EXPECT_EQ(quickestOptions(kQuickestClusterPackets8 - 1).packet_cluster_width, 4u);

@@ -48,7 +48,12 @@ KdTreeOptions fastOptions() {
 // largest scenes, where searching the clusters ray by ray took packets of
 // four and eight 0.91 / 0.94 of the time on the 1.6 M teapot, 0.94 / 0.98
 // on a 1.08 M one, 0.95 / 0.99 on the dragon (871k), 0.95 / 0.99 on a
-// 774k teapot, but 0.99 / 1.05 on a 409k teapot.
+// 774k teapot, but 0.99 / 1.05 on a 409k teapot (an Intel Xeon). On an AMD
+// EPYC (Zen 3), the kind of machine the benchmark's targets are for,
+// packets of four gain from fewer triangles on: 0.95 on a 200k teapot
+// (automatic camera), 0.95 to 0.96 on the 100k teapot with the course's
+// camera (1.00 with the automatic one), but 1.05 on a 50k teapot and 1.11
+// on a 25k one; packets of eight 1.00 on the 100k teapot.
 KdTreeOptions quickestOptions(std::size_t triangles) {
   KdTreeOptions options = fastOptions();
   options.termination_factor = 1;

@@ -131,7 +131,7 @@ KdTreeOptions fastOptions();
 constexpr std::size_t kQuickestLargeScene = std::size_t(1) << 18;
 // From this many triangles on, the quickest tree's packets of four (and
 // from the second, of eight) search its leaf clusters ray by ray.
-constexpr std::size_t kQuickestClusterPackets4 = std::size_t(1) << 19;
+constexpr std::size_t kQuickestClusterPackets4 = std::size_t(1) << 16;
 constexpr std::size_t kQuickestClusterPackets8 = std::size_t(1) << 20;
 // The quickest trace measured, for a scene of this many triangles (the
 // benchmark's tree), traced with Möller-Trumbore's test, whose test the
