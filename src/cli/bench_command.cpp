@@ -310,6 +310,16 @@ nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments&
   return result;
 }
 
+// A figure of a JSON record as text in printf's format, or missing where
+// the record has none.
+std::string figure(const nlohmann::ordered_json& record, const char* key, const char* format,
+                   const char* missing = "-") {
+  if (!record.contains(key)) return missing;
+  char text[24];
+  std::snprintf(text, sizeof text, format, record[key].get<double>());
+  return text;
+}
+
 void printScene(const nlohmann::ordered_json& s) {
   std::printf("\n%s: %s triangles, %s, %s camera", s["scene"].get<std::string>().c_str(),
               std::to_string(s["triangles"].get<std::size_t>()).c_str(), s["image"].get<std::string>().c_str(),
@@ -323,7 +333,7 @@ void printScene(const nlohmann::ordered_json& s) {
   std::printf("  %-13s %-8s %7s %9s %10s %9s %9s %9s %8s\n", "system", "rays", "threads", "build s", "trace ms",
               "Mrays/s", "hits", "occluded", "/ embree");
   for (const auto& r : s["results"]) {
-    std::string ratio = r.contains("ratio_to_embree") ? std::to_string(r["ratio_to_embree"].get<double>()).substr(0, 4) : "";
+    const std::string ratio = figure(r, "ratio_to_embree", "%.2f", "");
     std::printf("  %-13s %-8s %7d %9.3f %10.2f %9.1f %9llu %9llu %8s\n", r["system"].get<std::string>().c_str(),
                 r["mode"].get<std::string>().c_str(), r["threads"].get<int>(), r["build_seconds"].get<double>(),
                 r["trace_ms"].get<double>(), r["mrays_per_second"].get<double>(),
@@ -644,11 +654,6 @@ void printKinds(const nlohmann::ordered_json& s) {
               std::to_string(s["triangles"].get<std::size_t>()).c_str());
   std::printf("  %-26s %8s %11s %11s %9s %8s %7s %7s %7s\n", "kind (per ray or packet)", "number", "kdtrace ns",
               "embree ns", "/ embree", "steps", "boxes", "leaves", "tests");
-  const auto figure = [](const nlohmann::ordered_json& k, const char* key, const char* format) {
-    char text[24] = "-";
-    if (k.contains(key)) std::snprintf(text, sizeof text, format, k[key].get<double>());
-    return std::string(text);
-  };
   for (const auto& k : s["kinds"]) {
     std::string ratio = "-";
     if (k.contains("embree_ns") && k["embree_ns"].get<double>() > 0) {
