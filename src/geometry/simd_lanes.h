@@ -17,6 +17,12 @@ struct Lanes4 {
   static Lanes4 broadcast(float x) { return {_mm_set1_ps(x)}; }
   static Lanes4 zero() { return {_mm_setzero_ps()}; }
   static Lanes4 load(const float* p) { return {_mm_load_ps(p)}; }
+  static Lanes4 loadUnaligned(const float* p) { return {_mm_loadu_ps(p)}; }
+  // All bits set in lane i where bit i of bits is.
+  static Lanes4 fromBits(int bits) {
+    const __m128i lane_bits = _mm_setr_epi32(1, 2, 4, 8);
+    return {_mm_castsi128_ps(_mm_cmpeq_epi32(_mm_and_si128(_mm_set1_epi32(bits), lane_bits), lane_bits))};
+  }
   void store(float* p) const { _mm_store_ps(p, v); }
   int mask() const { return _mm_movemask_ps(v); }  // one bit per lane's sign
 
@@ -44,6 +50,9 @@ struct Lanes8 {
   static Lanes8 broadcast(float x) { return {_mm256_set1_ps(x)}; }
   static Lanes8 zero() { return {_mm256_setzero_ps()}; }
   static Lanes8 load(const float* p) { return {_mm256_load_ps(p)}; }
+  static Lanes8 loadUnaligned(const float* p) { return {_mm256_loadu_ps(p)}; }
+  // Two halves of four lanes (AVX has no 256-bit integer comparison).
+  static Lanes8 fromBits(int bits) { return {_mm256_set_m128(Lanes4::fromBits(bits >> 4).v, Lanes4::fromBits(bits).v)}; }
   void store(float* p) const { _mm256_store_ps(p, v); }
   int mask() const { return _mm256_movemask_ps(v); }
 

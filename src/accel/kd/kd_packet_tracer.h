@@ -105,18 +105,9 @@ private:
       t_enter = max(select(swap, t1, t0), t_enter);
       t_exit = min(select(swap, t0, t1) * slack, t_exit);
     }
-    const int inside = lessEqual(t_enter, t_exit).mask() & active_lanes;
-    if (inside == (1 << kWidth) - 1) return;
-    alignas(32) float enter[kWidth], exit[kWidth];
-    t_enter.store(enter);
-    t_exit.store(exit);
-    for (int i = 0; i < kWidth; ++i) {
-      if (inside >> i & 1) continue;
-      enter[i] = std::numeric_limits<float>::infinity();
-      exit[i] = -std::numeric_limits<float>::infinity();
-    }
-    t_enter = Lanes::load(enter);
-    t_exit = Lanes::load(exit);
+    const Lanes inside = lessEqual(t_enter, t_exit) & Lanes::fromBits(active_lanes);
+    t_enter = select(inside, t_enter, Lanes::broadcast(std::numeric_limits<float>::infinity()));
+    t_exit = select(inside, t_exit, Lanes::broadcast(-std::numeric_limits<float>::infinity()));
   }
 
   template <bool AnyHit>
@@ -135,27 +126,23 @@ private:
              const std::array<float, kWidth>& t_max, std::array<bool, kWidth>& found,
              std::array<Hit, kWidth>& hits) {
     if (!walksTree()) return singleRays<AnyHit>(rays, active, t_max, found, hits);
-    alignas(32) float ox[kWidth], oy[kWidth], oz[kWidth], dx[kWidth], dy[kWidth], dz[kWidth], best[kWidth];
+    std::array<const Ray*, kWidth> lane_rays;
     int active_lanes = 0;
     const int stand_in = firstActive(active);
     for (int i = 0; i < kWidth; ++i) {
       // An inactive lane repeats an active ray, so that every lane holds one.
-      const Ray& r = rays[active[i] ? i : stand_in];
-      ox[i] = r.origin.x, oy[i] = r.origin.y, oz[i] = r.origin.z;
-      dx[i] = r.direction.x, dy[i] = r.direction.y, dz[i] = r.direction.z;
+      lane_rays[i] = &rays[active[i] ? i : stand_in];
       found[i] = active[i] ? false : found[i];
-      best[i] = t_max[i];
       active_lanes |= active[i] << i;
     }
-    const RayPacket<Lanes> ray{Lanes::load(ox), Lanes::load(oy), Lanes::load(oz),
-                               Lanes::load(dx), Lanes::load(dy), Lanes::load(dz)};
     if (active_lanes == 0) return;
+    const RayPacket<Lanes> ray = gatherRays(lane_rays);
     std::array<bool, 3> positive;
     if (!coherent(ray, active_lanes, positive)) return singleRays<AnyHit>(rays, active, t_max, found, hits);
     const Lanes origin[3] = {ray.ox, ray.oy, ray.oz};
     const Lanes one = Lanes::broadcast(1);
     const Lanes inverse[3] = {one / ray.dx, one / ray.dy, one / ray.dz};
-    Lanes t_best = Lanes::load(best);
+    Lanes t_best = Lanes::loadUnaligned(t_max.data());
     Lanes t_enter, t_exit;
     clipToSceneBox(ray, active_lanes, t_best, t_enter, t_exit);
     std::uint32_t node = 0;
@@ -306,25 +293,28 @@ private:
       const Lanes hit = live & intersect(k, triangle, t_best, t, u, v);
       const int mask = hit.mask();
       if (mask == 0) continue;
+      if (AnyHit) {
+        for (int i = 0; i < kWidth; ++i) found[i] = found[i] || (mask >> i & 1);
+        // Done: no node can hold a nearer hit.
+        t_best = select(hit, Lanes::broadcast(-std::numeric_limits<float>::infinity()), t_best);
+        live = andNot(hit, live);
+        continue;
+      }
       alignas(32) float ts[kWidth], us[kWidth], vs[kWidth], bests[kWidth];
       t.store(ts);
       u.store(us);
       v.store(vs);
       t_best.store(bests);
+      int replaced = 0;
       for (int i = 0; i < kWidth; ++i) {
-        if (!(mask >> i & 1)) continue;
-        if (AnyHit) {
-          found[i] = true;
-          bests[i] = -std::numeric_limits<float>::infinity();  // done: no node can hold a nearer hit
-          continue;
-        }
-        if (!replacesNearest(found[i], ts[i], bests[i], triangle, hits[i].triangle)) continue;
+        if (!(mask >> i & 1) || !replacesNearest(found[i], ts[i], bests[i], triangle, hits[i].triangle)) continue;
         hits[i] = {ts[i], us[i], vs[i], triangle};
-        bests[i] = ts[i];
         found[i] = true;
+        replaced |= 1 << i;
       }
-      t_best = Lanes::load(bests);
-      if (AnyHit) live = andNot(hit, live);
+      // The new bests in registers: loading them from the scalar stores
+      // above would wait for the stores to reach the cache.
+      t_best = select(Lanes::fromBits(replaced), t, t_best);
     }
   }
 
