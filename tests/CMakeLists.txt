@@ -5,12 +5,14 @@ add_library(test_support STATIC support/run_command.cpp)
 target_include_directories(test_support PUBLIC .)
 
 add_executable(engine_tests
+  engine/bounds3_test.cpp
   engine/bpt_reader_test.cpp
   engine/committed_teapot_test.cpp
   engine/kd_equivalence_test.cpp
   engine/kd_packet_test.cpp
   engine/kd_structure_test.cpp
   engine/kdtrace_command_test.cpp
+  engine/ray_packet_test.cpp
   engine/render_test.cpp
   engine/sah_event_test.cpp
   engine/sah_positions_test.cpp

@@ -42,7 +42,10 @@ struct Bounds3 {
     }
   }
 
+  // An empty b changes nothing (its corners, infinities the wrong way
+  // round, would otherwise make the box the whole space).
   void extend(const Bounds3& b) {
+    if (b.isEmpty()) return;
     extend(b.lo);
     extend(b.hi);
   }
