@@ -23,10 +23,12 @@ struct RayPacket {
 inline RayPacket<Lanes4> gatherRays(const std::array<const Ray*, 4>& rays) {
   static_assert(std::is_standard_layout<Ray>::value && sizeof(Ray) == 6 * sizeof(float), "a ray is six floats");
   const auto row = [&](int ray, int first) { return _mm_loadu_ps(reinterpret_cast<const float*>(rays[ray]) + first); };
-  // Pairs of rays interleaved: (ox0 ox1 oy0 oy1), (oz0 oz1 dx0 dx1), ...
-  const __m128 low01 = _mm_unpacklo_ps(row(0, 0), row(1, 0)), low23 = _mm_unpacklo_ps(row(2, 0), row(3, 0));
-  const __m128 high01 = _mm_unpackhi_ps(row(0, 0), row(1, 0)), high23 = _mm_unpackhi_ps(row(2, 0), row(3, 0));
-  const __m128 tail01 = _mm_unpackhi_ps(row(0, 2), row(1, 2)), tail23 = _mm_unpackhi_ps(row(2, 2), row(3, 2));
+  const __m128 head0 = row(0, 0), head1 = row(1, 0), head2 = row(2, 0), head3 = row(3, 0);  // (ox oy oz dx)
+  const __m128 rest0 = row(0, 2), rest1 = row(1, 2), rest2 = row(2, 2), rest3 = row(3, 2);  // (oz dx dy dz)
+  // Pairs of rays interleaved: (ox0 ox1 oy0 oy1), (oz0 oz1 dx0 dx1), (dy0 dy1 dz0 dz1), ...
+  const __m128 low01 = _mm_unpacklo_ps(head0, head1), low23 = _mm_unpacklo_ps(head2, head3);
+  const __m128 high01 = _mm_unpackhi_ps(head0, head1), high23 = _mm_unpackhi_ps(head2, head3);
+  const __m128 tail01 = _mm_unpackhi_ps(rest0, rest1), tail23 = _mm_unpackhi_ps(rest2, rest3);
   return {{_mm_movelh_ps(low01, low23)},  {_mm_movehl_ps(low23, low01)},  {_mm_movelh_ps(high01, high23)},
           {_mm_movehl_ps(high23, high01)}, {_mm_movelh_ps(tail01, tail23)}, {_mm_movehl_ps(tail23, tail01)}};
 }
