@@ -33,12 +33,12 @@
 #include <cstddef>
 #include <future>
 #include <limits>
-#include <memory>
 #include <memory_resource>
 #include <stdexcept>
 #include <string>
 #include <tuple>
 #include <type_traits>
+#include <utility>
 
 #include <immintrin.h>
 
@@ -96,8 +96,7 @@ public:
   // Forks a thread for the above child at depths below fork_levels.
   SahBuilder(const TriangleSoup& soup, const KdTreeOptions& options, unsigned fork_levels)
       : soup_(soup), options_(options), writer_(options),
-        depth_limit_(depthLimit(options, soup.size())), fork_levels_(fork_levels), fate_(soup.size(), kBoth),
-        node_boxes_(new Bounds3[soup.size()]) {}
+        depth_limit_(depthLimit(options, soup.size())), fork_levels_(fork_levels) {}
 
   KdTree build() {
     Bounds3 scene_box;
@@ -152,7 +151,7 @@ private:
     // events: the sibling it was cut off from may be about to use its own.
     if (count > 0 && maySplit(count, lineage.depth)) split = bestSplit(events, box, count, lineage.tallied);
     if (!worthSplitting(split, count, lineage)) {
-      writer_.makeLeaf(node, openingTriangles<false>(events[0], count), lineage.depth);
+      writer_.makeLeaf(node, soupTriangles(openingTriangles<false>(events[0], count)), lineage.depth);
       return;
     }
     Children<EventLists> children(box, split);
@@ -188,7 +187,7 @@ private:
     c.above_count = one_sided.above;
     if (options_.straddle == StraddlePolicy::node) {
       distribute(events, one_sided, here.size(), c.below, c.above);
-      writer_.setInnerTriangles(node, here);
+      writer_.setInnerTriangles(node, soupTriangles(here));
     } else {
       partStraddlers(here, box, split, c);
       distribute(events, one_sided, here.size(), c.below, c.above);
@@ -248,7 +247,7 @@ private:
       auto above_subtree = std::async(std::launch::async, [this, &c, l = child(c.above_count, false)] {
         SahBuilder builder(soup_, options_, fork_levels_);
         if constexpr (std::is_same_v<Triangles, EventLists>) {
-          EventLists events = builder.adopt(c.above);
+          EventLists events = builder.adopt(c.above, subtree_triangles_);
           builder.buildChild(events, c.above_cell, l, c.above_count, c.above_bins);
         } else {
           builder.buildChild(c.above, c.above_cell, l, c.above_count, c.above_bins);
@@ -576,9 +575,10 @@ private:
     c.straddler_parts.clear();
     c.straddler_parts.reserve(here.size());
     for (const std::uint32_t triangle : here) {
-      const Bounds3 in_cell = Bounds3::intersection(soup_.bounds(triangle), box);
+      const std::uint32_t in_soup = subtree_triangles_[triangle];
+      const Bounds3 in_cell = Bounds3::intersection(soup_.bounds(in_soup), box);
       const PartBounds parts =
-          boundsInChildren(soup_, triangle, in_cell, split.axis, split.position, options_.straddle);
+          boundsInChildren(soup_, in_soup, in_cell, split.axis, split.position, options_.straddle);
       const Bounds3& node_box = node_boxes_[triangle];
       Fate kept = kBoth;
       if (!parts.below.isEmpty()) {
@@ -629,8 +629,10 @@ private:
 
   // A builder taking over a subtree: the root's events copied into lists
   // of its own pool (which the other thread's pool may not be freed into),
-  // and each triangle's box in the root, from them.
-  EventLists adopt(const EventLists& events) {
+  // the numbering of their triangles, and each triangle's box in the root,
+  // from them.
+  EventLists adopt(const EventLists& events, const std::vector<std::uint32_t>& subtree_triangles) {
+    numberTriangles(subtree_triangles);
     EventLists own;
     for (int axis = 0; axis < 3; ++axis) {
       own[axis] = EventList(events[axis].size(), &pool_);
@@ -644,16 +646,38 @@ private:
     return own;
   }
 
-  // The events of references in the order of their triangles, sorted.
+  // The events of references in the order of their triangles, sorted, the
+  // triangles numbered in that order from 0 (numberTriangles).
   EventLists eventsOf(const std::vector<KdReference>& references) {
+    numberTriangles(trianglesOf(references));
     EventLists events;
     for (auto& list : events) list = EventList(2 * references.size(), &pool_);
-    for (const KdReference& r : references) {
-      addEvents(r.triangle, r.bounds, events);
-      node_boxes_[r.triangle] = r.bounds;
+    for (std::uint32_t i = 0; i < references.size(); ++i) {
+      addEvents(i, references[i].bounds, events);
+      node_boxes_[i] = references[i].bounds;
     }
     for (auto& list : events) list.sortFromTriangleOrder();
     return events;
+  }
+
+  // An event subtree's triangles are numbered from 0 in the order of their
+  // indices in the soup (so that events sort as they would by those), and
+  // its per-triangle records (fate_, node_boxes_) are as many as they: a
+  // subtree's few kilobytes stay in the caches, where records for every
+  // triangle of the soup were scattered over tens of megabytes (and
+  // faulted in by every builder).
+  void numberTriangles(std::vector<std::uint32_t> soup_triangles) {
+    subtree_triangles_ = std::move(soup_triangles);
+    fate_.assign(subtree_triangles_.size(), kBoth);
+    node_boxes_.resize(subtree_triangles_.size());
+  }
+
+  // The soup's indices of subtree triangles, in a list reused node after
+  // node.
+  const std::vector<std::uint32_t>& soupTriangles(const std::vector<std::uint32_t>& triangles) {
+    soup_triangles_.resize(triangles.size());
+    for (std::size_t i = 0; i < triangles.size(); ++i) soup_triangles_[i] = subtree_triangles_[triangles[i]];
+    return soup_triangles_;
   }
 
   // The binned SAH's split from a node's references counted into bins
@@ -748,9 +772,11 @@ private:
   KdTreeWriter writer_;
   unsigned depth_limit_;
   unsigned fork_levels_;
-  std::vector<Fate> fate_;  // per triangle, valid for the node being split
-  // Per triangle: its box in the node being built (event nodes).
-  std::unique_ptr<Bounds3[]> node_boxes_;
+  // The event subtree's triangles: the soup's index of each (numberTriangles).
+  std::vector<std::uint32_t> subtree_triangles_;
+  std::vector<Fate> fate_;  // per subtree triangle, valid for the node being split
+  // Per subtree triangle: its box in the node being built.
+  std::vector<Bounds3> node_boxes_;
   BinCounts bins_;  // the binned SAH's counts, reused node after node
   // The sweep's positions on each axis: the last node's, until another
   // node's are tallied.
@@ -758,6 +784,7 @@ private:
   std::vector<float> costs_;         // and the cost of a split at each
   EventLists fresh_below_, fresh_above_;  // the straddlers' new events, reused node after node
   std::vector<std::uint32_t> triangles_;  // a leaf's triangles or a node's straddlers (openingTriangles)
+  std::vector<std::uint32_t> soup_triangles_;  // the same by their soup indices (soupTriangles)
 };
 
 }  // namespace
