@@ -6,8 +6,8 @@
 // keys, types, triangles) and keep some of them by a mask, one bit per
 // event. AVX2 has all of that but the step that packs the kept lanes
 // together, made here from a permute and a table of lane orders; AVX-512
-// (F and VL) does each step in one instruction, and scatters too, which
-// classify() needs (KDTRACE_EVENT_SCATTER). Each loop has a scalar twin,
+// (F and VL) does each step in one instruction, and scatters too
+// (KDTRACE_EVENT_SCATTER), which AVX2 does lane by lane. Each loop has a scalar twin,
 // which takes a list's last few events and the whole on other processors.
 
 #include "accel/kd/sah_event.h"
@@ -127,6 +127,33 @@ inline __m256i gather(const std::uint32_t* table, __m256i index, LaneMask taken)
 #else
   static_cast<void>(taken);
   return _mm256_i32gather_epi32(base, index, 4);
+#endif
+}
+
+// a in the lanes the mask takes, b in the others.
+inline __m256i select(LaneMask mask, __m256i a, __m256i b) {
+#if KDTRACE_EVENT_SCATTER
+  return _mm256_mask_blend_epi32(static_cast<__mmask8>(mask), b, a);
+#else
+  const __m256i lane_bits = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+  const __m256i taken = _mm256_cmpeq_epi32(_mm256_and_si256(broadcast(mask), lane_bits), lane_bits);
+  return _mm256_blendv_epi8(b, a, taken);
+#endif
+}
+
+// table[index] = value in each lane the mask takes, lane after lane, so
+// that of lanes with the same index the highest writes last. AVX2 has no
+// scatter: every lane writes, the others to table[spare], a slot kept for
+// them.
+inline void scatter(std::uint32_t* table, __m256i index, __m256i value, LaneMask taken, std::uint32_t spare) {
+#if KDTRACE_EVENT_SCATTER
+  static_cast<void>(spare);
+  _mm256_mask_i32scatter_epi32(table, static_cast<__mmask8>(taken), index, value, 4);
+#else
+  alignas(32) std::uint32_t indices[8], values[8];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(indices), select(taken, index, broadcast(spare)));
+  _mm256_store_si256(reinterpret_cast<__m256i*>(values), value);
+  for (int lane = 0; lane < 8; ++lane) table[indices[lane]] = values[lane];
 #endif
 }
 

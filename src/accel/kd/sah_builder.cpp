@@ -16,8 +16,8 @@
 // sweep first writes each position's running counts, then costs the
 // positions; classification and distribution write every event and advance
 // by what it is. Where the processor has AVX2 these loops take eight
-// events at a time (event_lanes.h; classification only with AVX-512, which
-// scatters), and the lists' memory comes from a pool per builder.
+// events at a time (event_lanes.h), and the lists' memory comes from a
+// pool per builder.
 
 #include "accel/kd/event_lanes.h"
 #include "accel/kd/kd_build_support.h"
@@ -433,30 +433,31 @@ private:
     const std::uint32_t plane = Event::keyOf(split.position);
     OneSided one_sided;
     const Event* e = list.begin();
-#if KDTRACE_EVENT_SCATTER
+#if KDTRACE_EVENT_VECTORS
     {
       const std::size_t n = list.size();
       const __m256i plane_key = lanes::broadcast(plane);
       const __m256i below_fate = lanes::broadcast(kBelow), above_fate = lanes::broadcast(kAbove);
       const __m256i both_fate = lanes::broadcast(kBoth);
       const LaneMask in_plane_below = split.planar_below ? 0xffu : 0u;
+      const auto spare = static_cast<std::uint32_t>(fate_.size() - 1);
       std::size_t i = 0;
       for (; i + 8 <= n; i += 8) {
         const EventLanes block(e + i);
-        const __m256i key = block.positionKeys(), type = block.types(), triangle = block.triangles();
+        const __m256i key = block.positionKeys(), type = block.types();
         const LaneMask before = lanes::below(key, plane_key);
         const LaneMask at = lanes::equal(key, plane_key);
         const LaneMask lying = lanes::equal(type, lanes::broadcast(kPlanar));
         const LaneMask is_end = lanes::equal(type, lanes::broadcast(kEnd));
         const LaneMask is_start = lanes::equal(type, lanes::broadcast(kStart));
         const LaneMask planar_below = before | (at & in_plane_below);
-        const auto below = static_cast<__mmask8>((lying & planar_below) | (is_end & (before | at)));
-        const auto above = static_cast<__mmask8>((lying & ~planar_below) | (is_start & ~before));
+        const LaneMask below = (lying & planar_below) | (is_end & (before | at));
+        const LaneMask above = (lying & ~planar_below) | (is_start & ~before);
         // A start marks its triangle above or on both sides, and the end
         // that follows it may mark it below: where both are in one vector,
         // the scatter writes the higher lane, the end, last.
-        const __m256i fate = _mm256_mask_blend_epi32(below, _mm256_mask_blend_epi32(above, both_fate, above_fate), below_fate);
-        _mm256_mask_i32scatter_epi32(fate_.data(), static_cast<__mmask8>(below | above | is_start), triangle, fate, 4);
+        const __m256i fate = lanes::select(below, below_fate, lanes::select(above, above_fate, both_fate));
+        lanes::scatter(fate_.data(), block.triangles(), fate, below | above | is_start, spare);
         one_sided.below += lanes::count(below);
         one_sided.above += lanes::count(above);
       }
@@ -668,7 +669,9 @@ private:
   // faulted in by every builder).
   void numberTriangles(std::vector<std::uint32_t> soup_triangles) {
     subtree_triangles_ = std::move(soup_triangles);
-    fate_.assign(subtree_triangles_.size(), kBoth);
+    // And a spare fate, where classify's AVX2 loop writes its lanes that
+    // mark nothing.
+    fate_.assign(subtree_triangles_.size() + 1, kBoth);
     node_boxes_.resize(subtree_triangles_.size());
   }
 
