@@ -48,11 +48,22 @@ bool clip(const Polygon& polygon, float position, float sign, Polygon& out) {
 }
 
 // Clips the polygon to the box's slab on the axis, from one buffer into the
-// other where a plane cuts it.
+// other where a plane cuts it. Planes that the triangle's own bounds lie
+// within are passed over while the polygon is still the triangle: clip()
+// would find every corner inside them (most planes of most straddlers'
+// boxes) and change nothing.
 template <int Axis>
-void clipToSlab(const Bounds3& box, Polygon*& polygon, Polygon*& spare) {
-  if (clip<Axis>(*polygon, box.lo[Axis], 1, *spare)) std::swap(polygon, spare);
-  if (clip<Axis>(*polygon, box.hi[Axis], -1, *spare)) std::swap(polygon, spare);
+void clipToSlab(const Bounds3& box, const Bounds3& triangle_bounds, Polygon*& polygon, Polygon*& spare,
+                bool& clipped) {
+  const auto cut = [&](float position, float sign, bool triangle_inside) {
+    if (!(clipped || !triangle_inside)) return;
+    if (clip<Axis>(*polygon, position, sign, *spare)) {
+      std::swap(polygon, spare);
+      clipped = true;
+    }
+  };
+  cut(box.lo[Axis], 1, triangle_bounds.lo[Axis] >= box.lo[Axis]);
+  cut(box.hi[Axis], -1, triangle_bounds.hi[Axis] <= box.hi[Axis]);
 }
 
 // The triangle clipped to the box, in one of the two buffers.
@@ -60,10 +71,15 @@ const Polygon& clipToBox(const std::array<Vec3, 3>& triangle, const Bounds3& box
   Polygon* polygon = &buffers[0];
   Polygon* spare = &buffers[1];
   polygon->size = 0;
-  for (const Vec3& p : triangle) polygon->corners[polygon->size++] = p;
-  clipToSlab<0>(box, polygon, spare);
-  clipToSlab<1>(box, polygon, spare);
-  clipToSlab<2>(box, polygon, spare);
+  Bounds3 triangle_bounds;
+  for (const Vec3& p : triangle) {
+    polygon->corners[polygon->size++] = p;
+    triangle_bounds.extend(p);
+  }
+  bool clipped = false;
+  clipToSlab<0>(box, triangle_bounds, polygon, spare, clipped);
+  clipToSlab<1>(box, triangle_bounds, polygon, spare, clipped);
+  clipToSlab<2>(box, triangle_bounds, polygon, spare, clipped);
   return *polygon;
 }
 
