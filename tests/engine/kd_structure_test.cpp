@@ -104,8 +104,16 @@ void expectLeafBlocksHoldTheLeaves(const KdTree& tree, const TriangleSoup& soup)
       }
     }
   }
-  for (std::size_t i = 0; i < covered.size(); ++i)
-    if (!covered[i]) EXPECT_TRUE(std::isnan(blocks[i / kWidth].a[0][i % kWidth])) << "lane " << i;
+  for (std::size_t i = 0; i < covered.size(); ++i) {
+    if (covered[i]) continue;
+    const TriangleBlock<Lanes>& block = blocks[i / kWidth];
+    const std::size_t lane = i % kWidth;
+    for (int axis = 0; axis < 3; ++axis) {
+      EXPECT_TRUE(std::isnan(block.a[axis][lane])) << "lane " << i;
+      EXPECT_TRUE(std::isnan(block.e1[axis][lane])) << "lane " << i;
+      EXPECT_TRUE(std::isnan(block.e2[axis][lane])) << "lane " << i;
+    }
+  }
 }
 
 TEST(KdStructure, LeafBlocksHoldEachLeafsTrianglesFromABlocksStart) {
