@@ -56,7 +56,7 @@ template <int Axis>
 void clipToSlab(const Bounds3& box, const Bounds3& triangle_bounds, Polygon*& polygon, Polygon*& spare,
                 bool& clipped) {
   const auto cut = [&](float position, float sign, bool triangle_inside) {
-    if (!(clipped || !triangle_inside)) return;
+    if (!clipped && triangle_inside) return;
     if (clip<Axis>(*polygon, position, sign, *spare)) {
       std::swap(polygon, spare);
       clipped = true;

@@ -7,8 +7,9 @@
 // event. AVX2 has all of that but the step that packs the kept lanes
 // together, made here from a permute and a table of lane orders; AVX-512
 // (F and VL) does each step in one instruction, and scatters too
-// (KDTRACE_EVENT_SCATTER), which AVX2 does lane by lane. Each loop has a scalar twin,
-// which takes a list's last few events and the whole on other processors.
+// (KDTRACE_EVENT_SCATTER), which AVX2 does lane by lane. Each loop has a
+// scalar twin, which takes a list's last few events and the whole on
+// other processors.
 
 #include "accel/kd/sah_event.h"
 
