@@ -51,8 +51,16 @@ struct Lanes8 {
   static Lanes8 zero() { return {_mm256_setzero_ps()}; }
   static Lanes8 load(const float* p) { return {_mm256_load_ps(p)}; }
   static Lanes8 loadUnaligned(const float* p) { return {_mm256_loadu_ps(p)}; }
-  // Two halves of four lanes (AVX has no 256-bit integer comparison).
-  static Lanes8 fromBits(int bits) { return {_mm256_set_m128(Lanes4::fromBits(bits >> 4).v, Lanes4::fromBits(bits).v)}; }
+  // With AVX2 one 256-bit integer comparison; AVX has none: two halves of
+  // four lanes.
+  static Lanes8 fromBits(int bits) {
+#if defined(__AVX2__)
+    const __m256i lane_bits = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+    return {_mm256_castsi256_ps(_mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(bits), lane_bits), lane_bits))};
+#else
+    return {_mm256_set_m128(Lanes4::fromBits(bits >> 4).v, Lanes4::fromBits(bits).v)};
+#endif
+  }
   void store(float* p) const { _mm256_store_ps(p, v); }
   int mask() const { return _mm256_movemask_ps(v); }
 

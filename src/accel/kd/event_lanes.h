@@ -12,6 +12,7 @@
 // other processors.
 
 #include "accel/kd/sah_event.h"
+#include "geometry/simd_lanes.h"
 
 #include <array>
 #include <cstddef>
@@ -136,9 +137,7 @@ inline __m256i select(LaneMask mask, __m256i a, __m256i b) {
 #if KDTRACE_EVENT_SCATTER
   return _mm256_mask_blend_epi32(static_cast<__mmask8>(mask), b, a);
 #else
-  const __m256i lane_bits = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
-  const __m256i taken = _mm256_cmpeq_epi32(_mm256_and_si256(broadcast(mask), lane_bits), lane_bits);
-  return _mm256_blendv_epi8(b, a, taken);
+  return _mm256_blendv_epi8(b, a, _mm256_castps_si256(Lanes8::fromBits(static_cast<int>(mask)).v));
 #endif
 }
 
