@@ -7,6 +7,7 @@ target_include_directories(test_support PUBLIC .)
 add_executable(engine_tests
   engine/bounds3_test.cpp
   engine/bpt_reader_test.cpp
+  engine/diagonal_slabs_test.cpp
   engine/committed_teapot_test.cpp
   engine/kd_equivalence_test.cpp
   engine/kd_packet_test.cpp

@@ -60,6 +60,11 @@ void addAcceleratorOptions(CLI::App& command, AcceleratorArguments& a) {
                      "shadow ray) starts in the cluster of its thread's last nearest hit and walks on from cell to "
                      "cell (0: none; quickest: 1)")
       ->check(CLI::IsMember({0, 1}));
+  command.add_option("--diagonal-slabs", a.diagonal_slabs,
+                     "1: a ray from outside the scene's box, once in it, is tested against the six slabs of the face "
+                     "diagonals around the triangles (an 18-DOP with the box) and searches no further if it misses "
+                     "them; ordered traversal only (0: none)")
+      ->check(CLI::IsMember({0, 1}));
 }
 
 AcceleratorChoice finishChoice(const AcceleratorArguments& a, std::size_t triangles) {
@@ -93,6 +98,7 @@ AcceleratorChoice finishChoice(const AcceleratorArguments& a, std::size_t triang
   else if (kd.leaf_cluster_size == 0) kd.packet_cluster_width = 0;
   if (a.ropes >= 0) kd.cluster_ropes = a.ropes == 1;
   else if (kd.leaf_cluster_size == 0) kd.cluster_ropes = false;
+  if (a.diagonal_slabs >= 0) kd.diagonal_slabs = a.diagonal_slabs == 1;
   return choice;
 }
 

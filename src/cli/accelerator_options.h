@@ -20,6 +20,7 @@ struct AcceleratorArguments {
   int leaf_cluster_size = -1; // -1: the preset's
   int packet_clusters = -1;   // -1: the preset's
   int ropes = -1;             // -1: the preset's
+  int diagonal_slabs = -1;    // -1: the preset's
 };
 
 void addAcceleratorOptions(CLI::App& command, AcceleratorArguments& arguments);

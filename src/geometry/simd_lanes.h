@@ -69,6 +69,7 @@ struct Lanes8 {
   friend Lanes8 operator*(Lanes8 a, Lanes8 b) { return {_mm256_mul_ps(a.v, b.v)}; }
   friend Lanes8 operator/(Lanes8 a, Lanes8 b) { return {_mm256_div_ps(a.v, b.v)}; }
   friend Lanes8 operator&(Lanes8 a, Lanes8 b) { return {_mm256_and_ps(a.v, b.v)}; }
+  friend Lanes8 operator|(Lanes8 a, Lanes8 b) { return {_mm256_or_ps(a.v, b.v)}; }
   friend Lanes8 andNot(Lanes8 a, Lanes8 b) { return {_mm256_andnot_ps(a.v, b.v)}; }
   friend Lanes8 min(Lanes8 a, Lanes8 b) { return {_mm256_min_ps(a.v, b.v)}; }
   friend Lanes8 max(Lanes8 a, Lanes8 b) { return {_mm256_max_ps(a.v, b.v)}; }

@@ -3,10 +3,10 @@
 // fused multiply-adds, so every path computes a test identically), the same
 // any-hit answers, on the teapot and on degenerate scenes, for rays from
 // outside, from inside, from split planes and with zero direction
-// components: 35 variants (24 combinations, the fast preset with either
-// bounds, trees with leaf blocks, with binned upper levels and with leaf
-// clusters) x 4 tests x 7 scenes x 3,000 rays, 2.9 million queries of each
-// kind. With Möller-Trumbore's test the leaf blocks are tested a block at a
+// components: 38 variants (24 combinations, the fast preset with either
+// bounds, trees with leaf blocks, with binned upper levels, with leaf
+// clusters and with the face diagonals' slabs) x 4 tests x 7 scenes x
+// 3,000 rays, 3.2 million queries of each kind. With Möller-Trumbore's test the leaf blocks are tested a block at a
 // time, with the others one by one.
 
 #include "accel/brute_force.h"

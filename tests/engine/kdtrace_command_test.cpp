@@ -224,7 +224,7 @@ TEST_F(KdtraceCommand, RendersWithTheQuickestTree) {
 // whatever the threads, and change only when the tree does.
 TEST_F(KdtraceCommand, LeafClustersTakeSingleRaysInFewerSteps) {
   for (const char* clusters : {"0", "32"}) {
-    CommandResult result = run(std::string("render --accel quickest --test moller-trumbore --ropes 0 --leaf-clusters ") +
+    CommandResult result = run(std::string("render --accel quickest --test moller-trumbore --diagonal-slabs 0 --ropes 0 --leaf-clusters ") +
                                clusters + " --threads 2 --stats-json " + clusters + ".json");
     ASSERT_EQ(result.exit_code, 0) << result.err;
   }
@@ -254,7 +254,7 @@ TEST_F(KdtraceCommand, LeafClustersTakeSingleRaysInFewerSteps) {
 // rays. The counts are the same whatever the threads.
 TEST_F(KdtraceCommand, RopesTakeShadowRaysInFewerSteps) {
   for (const char* ropes : {"0", "1"}) {
-    CommandResult result = run(std::string("render --accel quickest --test moller-trumbore --threads 2 --ropes ") +
+    CommandResult result = run(std::string("render --accel quickest --test moller-trumbore --diagonal-slabs 0 --threads 2 --ropes ") +
                                ropes + " --stats-json ropes" + ropes + ".json");
     ASSERT_EQ(result.exit_code, 0) << result.err;
   }
@@ -267,6 +267,34 @@ TEST_F(KdtraceCommand, RopesTakeShadowRaysInFewerSteps) {
   EXPECT_EQ(without["traversal_steps"], 514501);
   EXPECT_EQ(with["traversal_steps"], 441407);
   EXPECT_GT(with["tree_bytes"], without["tree_bytes"]);
+}
+
+// The face diagonals' slabs (the quickest preset's) spare the primary rays
+// that enter the course teapot's box and miss them the walk through the
+// tree: the same answers, the same shadow rays' counts, fewer primary steps,
+// tests and leaves. The counts are the same whatever the threads.
+TEST_F(KdtraceCommand, DiagonalSlabsTakePrimaryRaysInFewerSteps) {
+  for (const char* slabs : {"0", "1"}) {
+    CommandResult result = run(std::string("render --accel quickest --test moller-trumbore --threads 2 --diagonal-slabs ") +
+                               slabs + " --stats-json slabs" + slabs + ".json");
+    ASSERT_EQ(result.exit_code, 0) << result.err;
+  }
+  const nlohmann::json without = json("slabs0.json"), with = json("slabs1.json");
+  EXPECT_EQ(with["accelerator"]["diagonal_slabs"], true);
+  EXPECT_EQ(without["accelerator"]["diagonal_slabs"], false);
+  for (const char* key : {"hits", "occluded", "nodes", "tree_bytes"}) EXPECT_EQ(with[key], without[key]) << key;
+  const auto shadow = [](const nlohmann::json& j, const char* key, const char* primary_key) {
+    return j[key].get<long>() - j[primary_key].get<long>();
+  };
+  EXPECT_EQ(shadow(with, "traversal_steps", "primary_traversal_steps"),
+            shadow(without, "traversal_steps", "primary_traversal_steps"));
+  EXPECT_EQ(shadow(with, "intersection_tests", "primary_intersection_tests"),
+            shadow(without, "intersection_tests", "primary_intersection_tests"));
+  EXPECT_EQ(without["traversal_steps"], 441407);
+  EXPECT_EQ(with["traversal_steps"], 381911);
+  EXPECT_EQ(without["intersection_tests"], 1186075);
+  EXPECT_EQ(with["intersection_tests"], 1174518);
+  EXPECT_LT(with["leaves_visited"], without["leaves_visited"]);
 }
 
 // From 2^18 triangles the bench's tree costs a block's test at half a step,

@@ -80,6 +80,12 @@ std::vector<KdTreeOptions> allKdVariants() {
   single_leaf_clusters.packet_cluster_width = 4;
   single_leaf_clusters.cluster_ropes = true;
   variants.push_back(single_leaf_clusters);
+  // The face diagonals' slabs (the bench's trees above have them, over
+  // cells) over tight boxes, under fast.
+  KdTreeOptions tight_slabs = fastOptions();
+  tight_slabs.bounds = ChildBounds::tight;
+  tight_slabs.diagonal_slabs = true;
+  variants.push_back(tight_slabs);
   return variants;
 }
 
@@ -91,6 +97,7 @@ std::string describe(const KdTreeOptions& o) {
   if (o.leaf_cluster_size > 0) name += "/leaf clusters of " + std::to_string(o.leaf_cluster_size);
   if (o.packet_cluster_width > 0) name += "/packets of " + std::to_string(o.packet_cluster_width) + " search clusters";
   if (o.cluster_ropes) name += "/ropes";
+  if (o.diagonal_slabs) name += "/diagonal slabs";
   return name;
 }
 

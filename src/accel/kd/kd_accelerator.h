@@ -207,6 +207,7 @@ private:
                                 QueryContext<Counting>& context) const {
     float t_enter, t_exit;
     if (!tree_.boxes[0].intersect(ray, search.t_max, t_enter, t_exit)) return;
+    if (t_enter > 0 && tree_.diagonal_slabs.missedBy(ray, t_enter, t_exit)) return;
     // Its three divisions after the scene box's test, which half of the
     // benchmark's primary rays fail.
     const AxisRay axis_ray = Tight ? AxisRay() : AxisRay(ray);

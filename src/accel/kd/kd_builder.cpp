@@ -30,6 +30,8 @@ void checkLeafOptions(const KdTreeOptions& options) {
   if (options.cluster_ropes && options.leaf_cluster_size == 0)
     throw std::invalid_argument(
         "ropes join the cells above the leaf clusters: a tree with them (leaf clusters of 1 to 32)");
+  if (options.diagonal_slabs && options.traversal != Traversal::ordered)
+    throw std::invalid_argument("the face diagonals' slabs are tested by the ordered traversal (traversal=ordered)");
 }
 
 }  // namespace
@@ -42,6 +44,8 @@ KdTree buildKdTree(const TriangleSoup& soup, const KdTreeOptions& options) {
   addLeafBlocks(tree, soup);
   addLeafClusters(tree, soup);
   addClusterRopes(tree);
+  if (options.diagonal_slabs && !tree.boxes.empty())
+    tree.diagonal_slabs = DiagonalSlabs(soup.corners, (tree.boxes[0].lo + tree.boxes[0].hi) * 0.5f);
   tree.build_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return tree;

@@ -69,6 +69,7 @@ KdTreeOptions quickestOptions(std::size_t triangles) {
   // Ropes: single rays 0.96 to 0.98 of the time on the course's teapot,
   // 0.98 on the 100k teapot and the dragon, 1.00 on the 1.6 M teapot.
   options.cluster_ropes = true;
+  options.diagonal_slabs = true;
   return options;
 }
 

@@ -85,6 +85,14 @@ struct KdTreeOptions {
   // origin, and walks on from cell to neighbouring cell.
   bool cluster_ropes = false;
 
+  // The ordered traversal of single rays tests a ray that enters the
+  // scene's box from outside against the six slabs of the face diagonals
+  // around the triangles (diagonal_slabs.h), and searches no further when
+  // it misses them. Packets do not: walking the empty cells such a ray
+  // crosses costs a packet less per ray than the test, and a packet is
+  // spared the walk only when all its rays miss.
+  bool diagonal_slabs = false;
+
   // SAH nodes with at least this many references find their split among
   // the boundaries of bins over the node's box (one bin for every two
   // references, at most 1024 per axis), rather than at every event (0:

@@ -10,6 +10,7 @@
 #include "accel/kd/leaf_cluster.h"
 #include "accel/kd/triangle_run.h"
 #include "geometry/bounds3.h"
+#include "geometry/diagonal_slabs.h"
 #include "geometry/triangle_block.h"
 
 #include <cstdint>
@@ -77,6 +78,9 @@ struct KdTree {
   // Each node's box (its cell, or its tight box) where the traversal needs
   // them: recursive, or tight bounds. Otherwise the root's alone.
   std::vector<Bounds3> boxes;
+  // With KdTreeOptions::diagonal_slabs: the face diagonals' slabs around
+  // the triangles, measured from the root box's centre.
+  DiagonalSlabs diagonal_slabs;
   // With leaf blocks of width w each run (a leaf's or an inner list's)
   // begins at a multiple of w, so that block first / w onwards holds a
   // leaf's triangles, and a subtree written on another thread and appended
