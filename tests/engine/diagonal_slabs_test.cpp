@@ -1,7 +1,7 @@
 // The face diagonals' slabs around a scene: they reject rays that pass
 // outside them, never a ray that hits a triangle (rays aimed at the very
 // corners that bound the slabs included), never on a NaN, and a scene
-// without finite corners has none.
+// without finite corners, or as wide as the float range, has none.
 
 #include "accel/brute_force.h"
 #include "engine/test_scenes.h"
@@ -29,8 +29,7 @@ TriangleSoup octahedron() {
 }
 
 DiagonalSlabs slabsAround(const TriangleSoup& soup) {
-  const Bounds3 box = finiteBox(soup);
-  return DiagonalSlabs(soup.corners, (box.lo + box.hi) * 0.5f);
+  return DiagonalSlabs(soup.corners, finiteBox(soup));
 }
 
 // Whether the slabs reject the ray over its interval in the scene's box
@@ -65,11 +64,17 @@ TEST(DiagonalSlabs, NeverRejectARayWithANaN) {
   EXPECT_FALSE(slabs.missedBy({Vec3(0.9f, 0.9f, -5), Vec3(0, 0, 1)}, 4, nan));
 }
 
-TEST(DiagonalSlabs, ASceneWithoutFiniteCornersHasNone) {
+// A scene without finite corners has no slabs, nor one as wide as the
+// float range, whose corners' offsets from its centre could overflow.
+TEST(DiagonalSlabs, NoneWithoutFiniteCornersOrBeyondTheFloatRange) {
   TriangleSoup soup;
   const float nan = std::numeric_limits<float>::quiet_NaN();
   soup.corners.push_back({Vec3(nan, 0, 0), Vec3(0, kInfinity, 0), Vec3(0, 0, nan)});
-  EXPECT_FALSE(DiagonalSlabs(soup.corners, Vec3(0, 0, 0)).usable());
+  EXPECT_FALSE(slabsAround(soup).usable());
+  TriangleSoup wide;
+  const float largest = std::numeric_limits<float>::max();
+  wide.corners.push_back({Vec3(-largest, 0, 0), Vec3(largest, 1, 0), Vec3(0, 0, 1)});
+  EXPECT_FALSE(slabsAround(wide).usable());
   EXPECT_FALSE(DiagonalSlabs().usable());
   EXPECT_FALSE(DiagonalSlabs().missedBy({Vec3(0.9f, 0.9f, -5), Vec3(0, 0, 1)}, 4, 6));
 }

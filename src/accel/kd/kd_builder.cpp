@@ -45,7 +45,7 @@ KdTree buildKdTree(const TriangleSoup& soup, const KdTreeOptions& options) {
   addLeafClusters(tree, soup);
   addClusterRopes(tree);
   if (options.diagonal_slabs && !tree.boxes.empty())
-    tree.diagonal_slabs = DiagonalSlabs(soup.corners, (tree.boxes[0].lo + tree.boxes[0].hi) * 0.5f);
+    tree.diagonal_slabs = DiagonalSlabs(soup.corners, tree.boxes[0]);
   tree.build_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return tree;
