@@ -2,18 +2,48 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <limits>
+
+#include <immintrin.h>
 
 namespace kdtrace {
 
+// A triangle's corners in SSE registers, each as four floats from its x
+// (the last from the corner before's z, so as not to read beyond the
+// triangle): together they hold all nine coordinates, each finite where
+// v - v is 0. Its bounds are min and max corner by corner, in the order
+// Bounds3::extend takes them (min and max give their second operand for
+// equal values, so that of -0 and 0 the first stays, as with extend's <).
 std::vector<KdReference> initialReferences(const TriangleSoup& soup, Bounds3& scene_box) {
+  static_assert(sizeof(Vec3) == 3 * sizeof(float) && offsetof(Bounds3, hi) == sizeof(Vec3),
+                "a box's six bounds lie in a row");
   std::vector<KdReference> references;
   references.reserve(soup.size());
-  scene_box = Bounds3();
+  __m128 scene_lo = _mm_set1_ps(std::numeric_limits<float>::infinity());
+  __m128 scene_hi = _mm_sub_ps(_mm_setzero_ps(), scene_lo);
   for (std::uint32_t i = 0; i < soup.size(); ++i) {
-    if (soup.isNonFinite(i)) continue;
-    references.push_back({i, soup.bounds(i)});
-    scene_box.extend(references.back().bounds);
+    const auto& corners = soup.corners[i];
+    const __m128 a = _mm_loadu_ps(&corners[0].x), b = _mm_loadu_ps(&corners[1].x);
+    const __m128 before_c = _mm_loadu_ps(&corners[1].z);
+    const __m128 c = _mm_shuffle_ps(before_c, before_c, _MM_SHUFFLE(0, 3, 2, 1));
+    const __m128 zero_if_finite = _mm_add_ps(_mm_add_ps(_mm_sub_ps(a, a), _mm_sub_ps(b, b)), _mm_sub_ps(c, c));
+    if (_mm_movemask_ps(_mm_cmpeq_ps(zero_if_finite, _mm_setzero_ps())) != 15) continue;
+    const __m128 lo = _mm_min_ps(c, _mm_min_ps(b, a)), hi = _mm_max_ps(c, _mm_max_ps(b, a));
+    KdReference& reference = references.emplace_back();
+    reference.triangle = i;
+    // lo's three lanes, then hi's over the fourth: (lo.z, hi.x, hi.y, hi.z).
+    float* bounds = &reference.bounds.lo.x;
+    _mm_storeu_ps(bounds, lo);
+    _mm_storeu_ps(bounds + 2, _mm_shuffle_ps(_mm_shuffle_ps(lo, hi, _MM_SHUFFLE(0, 0, 2, 2)), hi,
+                                             _MM_SHUFFLE(2, 1, 2, 0)));
+    scene_lo = _mm_min_ps(hi, _mm_min_ps(lo, scene_lo));
+    scene_hi = _mm_max_ps(hi, _mm_max_ps(lo, scene_hi));
   }
+  alignas(16) float lo[4], hi[4];
+  _mm_store_ps(lo, scene_lo);
+  _mm_store_ps(hi, scene_hi);
+  scene_box = !references.empty() ? Bounds3(Vec3(lo[0], lo[1], lo[2]), Vec3(hi[0], hi[1], hi[2])) : Bounds3();
   return references;
 }
 
