@@ -36,6 +36,7 @@ add_library(kdtrace_engine
   src/accel/kd/leaf_clusters.cpp
   src/accel/kd/middle_split_builder.cpp
   src/accel/kd/sah_builder.cpp
+  src/geometry/diagonal_slabs.cpp
   src/geometry/triangle_clipping.cpp
   src/render/camera.cpp
   src/render/heatmap.cpp

@@ -25,6 +25,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace kdtrace {
 
@@ -36,61 +37,12 @@ public:
   // No slabs: rejects no ray.
   DiagonalSlabs() { clear(); }
 
-  // Around these corners, measured from the centre of box, which holds
-  // every finite one. A corner with a NaN or infinite coordinate is passed
-  // over: no test hits its triangle (TriangleSoup::isNonFinite). A box as wide
-  // as the float range (whose corners' offsets from its centre could
-  // overflow), or one without a triangle, leaves no slabs. The sums are
-  // rounded, by far less than the margin, and the bounds widened by the
-  // margin and rounded outwards.
-  template <typename Corners>
-  DiagonalSlabs(const Corners& corners, const Bounds3& box) : centre_(box.lo * 0.5f + box.hi * 0.5f) {
-    clear();
-    const Vec3 extent = box.extent();
-    if (!(std::isfinite(extent.x) && std::isfinite(extent.y) && std::isfinite(extent.z))) return;
-    const __m128 centre = _mm_setr_ps(centre_.x, centre_.y, centre_.z, 0);
-    const __m128 infinity = _mm_set1_ps(std::numeric_limits<float>::infinity());
-    __m128 sums_lo = infinity, sums_hi = _mm_sub_ps(_mm_setzero_ps(), infinity);
-    __m128 differences_lo = infinity, differences_hi = sums_hi;
-    const auto extend = [&](__m128 p) {
-      // x, y and z in the first three lanes, each finite where p - p is 0.
-      if ((_mm_movemask_ps(_mm_cmpeq_ps(_mm_sub_ps(p, p), _mm_setzero_ps())) & 7) != 7) return;
-      // (x, x, y) with (y, z, z) of p - centre: the sums x + y, x + z,
-      // y + z and their differences.
-      const __m128 v = _mm_sub_ps(p, centre);
-      const __m128 first = _mm_shuffle_ps(v, v, _MM_SHUFFLE(0, 1, 0, 0));
-      const __m128 second = _mm_shuffle_ps(v, v, _MM_SHUFFLE(0, 2, 2, 1));
-      const __m128 sum = _mm_add_ps(first, second), difference = _mm_sub_ps(first, second);
-      sums_lo = _mm_min_ps(sums_lo, sum);
-      sums_hi = _mm_max_ps(sums_hi, sum);
-      differences_lo = _mm_min_ps(differences_lo, difference);
-      differences_hi = _mm_max_ps(differences_hi, difference);
-    };
-    for (const auto& triangle : corners) {
-      // Four floats from each corner's x (the last corner's from the one
-      // before's z, so as not to read beyond the triangle).
-      extend(_mm_loadu_ps(&triangle[0].x));
-      extend(_mm_loadu_ps(&triangle[1].x));
-      const __m128 last = _mm_loadu_ps(&triangle[1].z);
-      extend(_mm_shuffle_ps(last, last, _MM_SHUFFLE(0, 3, 2, 1)));
-    }
-    alignas(16) float lo[2][4], hi[2][4];
-    _mm_store_ps(lo[0], sums_lo);
-    _mm_store_ps(lo[1], differences_lo);
-    _mm_store_ps(hi[0], sums_hi);
-    _mm_store_ps(hi[1], differences_hi);
-    // |x| + |y| + |z| is at most half the sum of the largest |x +- y|,
-    // |x +- z| and |y +- z|.
-    float largest = 0;
-    for (int k = 0; k < 6; ++k) largest = std::max({largest, std::abs(lo[k % 2][k / 2]), std::abs(hi[k % 2][k / 2])});
-    const float margin = kMargin * 1.5f * largest;
-    if (!(lo[0][0] <= hi[0][0])) return;
-    for (int k = 0; k < 6; ++k) {
-      lo_[k] = std::nextafter(lo[k % 2][k / 2] - margin, -std::numeric_limits<float>::infinity());
-      hi_[k] = std::nextafter(hi[k % 2][k / 2] + margin, std::numeric_limits<float>::infinity());
-    }
-    usable_ = true;
-  }
+  // Around these triangles' corners, measured from the centre of box,
+  // which holds every finite one. A triangle with a NaN or infinite
+  // coordinate is passed over: no test hits it (TriangleSoup::isNonFinite).
+  // A box as wide as the float range (whose corners' offsets from its
+  // centre could overflow), or one without a triangle, leaves no slabs.
+  DiagonalSlabs(const std::vector<std::array<Vec3, 3>>& corners, const Bounds3& box);
 
   bool usable() const { return usable_; }
 

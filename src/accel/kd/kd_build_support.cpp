@@ -1,35 +1,28 @@
 #include "accel/kd/kd_build_support.h"
 
+#include "geometry/corner_registers.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <limits>
 
-#include <immintrin.h>
-
 namespace kdtrace {
 
-// A triangle's corners in SSE registers, each as four floats from its x
-// (the last from the corner before's z, so as not to read beyond the
-// triangle): together they hold all nine coordinates, each finite where
-// v - v is 0. Its bounds are min and max corner by corner, in the order
+// Each triangle's bounds are min and max corner by corner, in the order
 // Bounds3::extend takes them (min and max give their second operand for
 // equal values, so that of -0 and 0 the first stays, as with extend's <).
 std::vector<KdReference> initialReferences(const TriangleSoup& soup, Bounds3& scene_box) {
-  static_assert(sizeof(Vec3) == 3 * sizeof(float) && offsetof(Bounds3, hi) == sizeof(Vec3),
-                "a box's six bounds lie in a row");
+  static_assert(offsetof(Bounds3, hi) == sizeof(Vec3), "a box's six bounds lie in a row");
   std::vector<KdReference> references;
   references.reserve(soup.size());
   __m128 scene_lo = _mm_set1_ps(std::numeric_limits<float>::infinity());
   __m128 scene_hi = _mm_sub_ps(_mm_setzero_ps(), scene_lo);
   for (std::uint32_t i = 0; i < soup.size(); ++i) {
-    const auto& corners = soup.corners[i];
-    const __m128 a = _mm_loadu_ps(&corners[0].x), b = _mm_loadu_ps(&corners[1].x);
-    const __m128 before_c = _mm_loadu_ps(&corners[1].z);
-    const __m128 c = _mm_shuffle_ps(before_c, before_c, _MM_SHUFFLE(0, 3, 2, 1));
-    const __m128 zero_if_finite = _mm_add_ps(_mm_add_ps(_mm_sub_ps(a, a), _mm_sub_ps(b, b)), _mm_sub_ps(c, c));
-    if (_mm_movemask_ps(_mm_cmpeq_ps(zero_if_finite, _mm_setzero_ps())) != 15) continue;
-    const __m128 lo = _mm_min_ps(c, _mm_min_ps(b, a)), hi = _mm_max_ps(c, _mm_max_ps(b, a));
+    const CornerRegisters r = loadCorners(soup.corners[i]);
+    if (!r.finite) continue;
+    const __m128 lo = _mm_min_ps(r.corner[2], _mm_min_ps(r.corner[1], r.corner[0]));
+    const __m128 hi = _mm_max_ps(r.corner[2], _mm_max_ps(r.corner[1], r.corner[0]));
     KdReference& reference = references.emplace_back();
     reference.triangle = i;
     // lo's three lanes, then hi's over the fourth: (lo.z, hi.x, hi.y, hi.z).
