@@ -575,7 +575,12 @@ private:
     }
     c.straddler_parts.clear();
     c.straddler_parts.reserve(here.size());
-    for (const std::uint32_t triangle : here) {
+    constexpr std::size_t kAhead = 4;
+    for (std::size_t i = 0; i < here.size(); ++i) {
+      // The straddlers lie anywhere in the soup: fetch the corners of one
+      // a few ahead while this one is clipped.
+      if (i + kAhead < here.size()) __builtin_prefetch(&soup_.corners[subtree_triangles_[here[i + kAhead]]]);
+      const std::uint32_t triangle = here[i];
       const std::uint32_t in_soup = subtree_triangles_[triangle];
       const Bounds3 in_cell = Bounds3::intersection(soup_.bounds(in_soup), box);
       const PartBounds parts =
