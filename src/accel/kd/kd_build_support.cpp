@@ -5,24 +5,20 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
-#include <limits>
 
 namespace kdtrace {
 
-// Each triangle's bounds are min and max corner by corner, in the order
-// Bounds3::extend takes them (min and max give their second operand for
-// equal values, so that of -0 and 0 the first stays, as with extend's <).
 std::vector<KdReference> initialReferences(const TriangleSoup& soup, Bounds3& scene_box) {
   static_assert(offsetof(Bounds3, hi) == sizeof(Vec3), "a box's six bounds lie in a row");
   std::vector<KdReference> references;
   references.reserve(soup.size());
-  __m128 scene_lo = _mm_set1_ps(std::numeric_limits<float>::infinity());
-  __m128 scene_hi = _mm_sub_ps(_mm_setzero_ps(), scene_lo);
+  __m128 scene_lo, scene_hi;
+  emptyBounds(scene_lo, scene_hi);
   for (std::uint32_t i = 0; i < soup.size(); ++i) {
     const CornerRegisters r = loadCorners(soup.corners[i]);
     if (!r.finite) continue;
-    const __m128 lo = _mm_min_ps(r.corner[2], _mm_min_ps(r.corner[1], r.corner[0]));
-    const __m128 hi = _mm_max_ps(r.corner[2], _mm_max_ps(r.corner[1], r.corner[0]));
+    __m128 lo, hi;
+    cornerBounds(r, lo, hi);
     KdReference& reference = references.emplace_back();
     reference.triangle = i;
     // lo's three lanes, then hi's over the fourth: (lo.z, hi.x, hi.y, hi.z).
@@ -30,13 +26,9 @@ std::vector<KdReference> initialReferences(const TriangleSoup& soup, Bounds3& sc
     _mm_storeu_ps(bounds, lo);
     _mm_storeu_ps(bounds + 2, _mm_shuffle_ps(_mm_shuffle_ps(lo, hi, _MM_SHUFFLE(0, 0, 2, 2)), hi,
                                              _MM_SHUFFLE(2, 1, 2, 0)));
-    scene_lo = _mm_min_ps(hi, _mm_min_ps(lo, scene_lo));
-    scene_hi = _mm_max_ps(hi, _mm_max_ps(lo, scene_hi));
+    extendBy(scene_lo, scene_hi, lo, hi);
   }
-  alignas(16) float lo[4], hi[4];
-  _mm_store_ps(lo, scene_lo);
-  _mm_store_ps(hi, scene_hi);
-  scene_box = !references.empty() ? Bounds3(Vec3(lo[0], lo[1], lo[2]), Vec3(hi[0], hi[1], hi[2])) : Bounds3();
+  scene_box = toBounds(scene_lo, scene_hi);
   return references;
 }
 

@@ -6,6 +6,7 @@
 // everything else.
 
 #include "accel/kd/kd_build_support.h"
+#include "geometry/corner_registers.h"
 
 #include <algorithm>
 
@@ -47,10 +48,7 @@ public:
     forEachShare(shares, [&](std::size_t s) {
       for (std::size_t i = pending_.size() * s / shares; i < pending_.size() * (s + 1) / shares; ++i) {
         const PendingBox& p = pending_[i];
-        Bounds3 bounds;
-        for (std::uint32_t k = p.run.first; k < p.run.first + p.run.count; ++k)
-          bounds.extend(soup_.bounds(tree_.triangle_indices[k]));
-        const Bounds3 box = Bounds3::intersection(bounds, p.cell);
+        const Bounds3 box = Bounds3::intersection(leafBounds(p.run), p.cell);
         LeafBoxBlock& block = blocks[p.lane / LeafBoxBlock::kWidth];
         const std::uint32_t lane = p.lane % LeafBoxBlock::kWidth;
         for (int axis = 0; axis < 3; ++axis) block.lo[axis][lane] = box.lo[axis], block.hi[axis][lane] = box.hi[axis];
@@ -68,6 +66,23 @@ private:
     TriangleRun run;
     Bounds3 cell;
   };
+
+  // The bounds of a leaf's triangles, in SSE registers, the corners of
+  // one a few ahead fetched while one is taken (a leaf's triangles lie
+  // anywhere in the soup).
+  Bounds3 leafBounds(TriangleRun run) const {
+    constexpr std::uint32_t kAhead = 4;
+    const std::uint32_t* triangles = tree_.triangle_indices.data() + run.first;
+    __m128 lo, hi;
+    emptyBounds(lo, hi);
+    for (std::uint32_t k = 0; k < run.count; ++k) {
+      if (k + kAhead < run.count) __builtin_prefetch(&soup_.corners[triangles[k + kAhead]]);
+      __m128 triangle_lo, triangle_hi;
+      cornerBounds(loadCorners(soup_.corners[triangles[k]]), triangle_lo, triangle_hi);
+      extendBy(lo, hi, triangle_lo, triangle_hi);
+    }
+    return toBounds(lo, hi);
+  }
 
   std::uint32_t countLeaves(std::uint32_t node) {
     const KdNode& n = tree_.nodes[node];
