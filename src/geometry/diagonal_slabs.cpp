@@ -16,9 +16,9 @@ DiagonalSlabs::DiagonalSlabs(const std::vector<std::array<Vec3, 3>>& corners, co
   const Vec3 extent = box.extent();
   if (!(std::isfinite(extent.x) && std::isfinite(extent.y) && std::isfinite(extent.z))) return;
   const __m128 centre = _mm_setr_ps(centre_.x, centre_.y, centre_.z, 0);
-  const __m128 infinity = _mm_set1_ps(std::numeric_limits<float>::infinity());
-  __m128 sums_lo = infinity, sums_hi = _mm_sub_ps(_mm_setzero_ps(), infinity);
-  __m128 differences_lo = infinity, differences_hi = sums_hi;
+  __m128 sums_lo, sums_hi, differences_lo, differences_hi;
+  emptyBounds(sums_lo, sums_hi);
+  emptyBounds(differences_lo, differences_hi);
   const auto extend = [&](__m128 p) {
     // (x, x, y) with (y, z, z) of p - centre: the sums x + y, x + z,
     // y + z and their differences.
