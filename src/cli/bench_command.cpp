@@ -342,60 +342,77 @@ void printScene(const nlohmann::ordered_json& s) {
   }
 }
 
-// Seconds for one image, the median of runs.
-template <typename Trace>
-double medianSeconds(int runs, Trace trace) {
-  std::vector<double> times;
-  for (int i = 0; i < runs; ++i) {
-    auto start = std::chrono::steady_clock::now();
-    trace();
-    times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+// The scaling study's structures over one teapot, built as a scene's bench
+// builds them: runs times, the systems taking turns, each build while the
+// one before it still holds its memory; the last build of each is traced.
+struct ScalingStructures {
+  std::unique_ptr<KdAccelerator> classic, engine;
+  std::vector<double> classic_builds, engine_builds;
+#ifdef KDTRACE_HAVE_EMBREE
+  std::unique_ptr<EmbreeScene> embree;
+  std::vector<double> embree_builds;
+#endif
+
+  ScalingStructures(const Mesh& mesh, const TriangleSoup& soup, const BenchArguments& a) {
+    KdTreeOptions engine_options = treeOptions(a, soup.size());
+    engine_options.build_threads = 1;
+    for (int run = 0; run < a.runs; ++run) {
+      classic = std::make_unique<KdAccelerator>(soup, buildKdTree(soup, classicOptions()));
+      classic_builds.push_back(classic->tree().build_seconds);
+      engine = std::make_unique<KdAccelerator>(soup, buildKdTree(soup, engine_options));
+      engine_builds.push_back(engine->tree().build_seconds);
+#ifdef KDTRACE_HAVE_EMBREE
+      embree = std::make_unique<EmbreeScene>(mesh, 1);
+      embree_builds.push_back(embree->buildSeconds());
+#endif
+    }
   }
-  return median(times);
-}
+};
 
 // Build time and trace time per ray against the number of triangles, for
 // teapot tessellations from about 1,000 to 1.6 million triangles, one
-// thread, the course camera at 256 x 256. Brute force only while it takes
-// seconds, not hours.
+// thread, the course camera at 256 x 256: the classic tree and brute force
+// with the course's test, the bench's tree with its own, and Embree. The
+// medians of runs builds and runs images of each, the bench's tree and
+// Embree tracing in turns as in a scene's bench. The classic tree traces
+// its images apart (on the 1.6 M teapot one takes some 20 s, after which
+// the next system's image would start with caches full of the classic
+// tree); brute force, which builds nothing, traces one image, and only
+// while that takes seconds, not hours.
 void scalingStudy(const BenchArguments& a) {
   std::ofstream csv(a.scaling + ".part");
   csv << "system,triangles,build_seconds,trace_seconds_per_ray\n";
   const Camera camera = Camera::course(256, 256);
   const CourseLighting lighting;
+  const std::vector<std::string> single = {"single"};
   for (int n : {4, 6, 10, 20, 40, 80, 160}) {
     const Mesh mesh = makeTeapot(n);
     const TriangleSoup soup(mesh);
     std::cerr << "scaling: " << soup.size() << " triangles\n";
-    auto row = [&](const char* system, double build, double seconds, const ImageCounts& counts) {
-      csv << system << "," << soup.size() << "," << build << "," << seconds / (256.0 * 256 + counts.hits) << "\n";
-    };
-    // Brute force and the classic tree with the course's test; the
-    // engine's tree with the bench's.
-    auto engine = [&](const char* system, const auto& structure, double build, int runs, auto test) {
-      using Queries = EngineQueries<std::decay_t<decltype(structure)>, decltype(test)>;
-      ImageCounts counts;
-      double seconds = medianSeconds(runs, [&] {
-        counts = traceImage(camera, lighting, 256, 256, 1, [&] { return SingleRayWorker<Queries>{Queries(structure)}; });
-      });
-      row(system, build, seconds, counts);
-    };
-    if (soup.size() <= 7000) engine("brute", BruteForce(soup), 0.0, 1, OptimizedTest{});
-    const KdAccelerator classic(soup, buildKdTree(soup, classicOptions()));
-    engine("classic", classic, classic.tree().build_seconds, a.runs, OptimizedTest{});
-    KdTreeOptions engine_options = treeOptions(a, soup.size());
-    engine_options.build_threads = 1;
-    const KdAccelerator tree(soup, buildKdTree(soup, engine_options));
-    withEngineTest(a.test, [&](auto test) { engine("kdtrace", tree, tree.tree().build_seconds, a.runs, test); });
-#ifdef KDTRACE_HAVE_EMBREE
-    const EmbreeScene embree(mesh, 1);
-    ImageCounts counts;
-    double seconds = medianSeconds(a.runs, [&] {
-      counts = traceImage(camera, lighting, 256, 256, 1,
-                          [&] { return SingleRayWorker<EmbreeSingleQueries>{EmbreeSingleQueries(embree)}; });
+    std::vector<Measurement> brute, classic, measurements;
+    const BruteForce brute_force(soup);
+    using BruteQueries = EngineQueries<BruteForce, OptimizedTest>;
+    if (soup.size() <= 7000)
+      addMeasurement("brute", "single", single, 1, 0.0, camera, lighting, 256,
+                     [&] { return SingleRayWorker<BruteQueries>{BruteQueries(brute_force)}; }, brute);
+    traceInTurns(1, brute);
+    const ScalingStructures built(mesh, soup, a);
+    addEngineMeasurements<OptimizedTest>(*built.classic, median(built.classic_builds), camera, lighting, 256, 1, single,
+                                         classic, "classic");
+    traceInTurns(a.runs, classic);
+    withEngineTest(a.test, [&](auto test) {
+      addEngineMeasurements<decltype(test)>(*built.engine, median(built.engine_builds), camera, lighting, 256, 1,
+                                            single, measurements);
     });
-    row("embree", embree.buildSeconds(), seconds, counts);
+#ifdef KDTRACE_HAVE_EMBREE
+    addEmbreeMeasurements(*built.embree, median(built.embree_builds), camera, lighting, 256, 1, single, measurements);
 #endif
+    traceInTurns(a.runs, measurements);
+    for (const std::vector<Measurement>* group : {&brute, &classic, &measurements}) {
+      for (const Measurement& m : *group)
+        csv << m.system << "," << soup.size() << "," << m.build_seconds << ","
+            << median(m.times) / (256.0 * 256 + double(m.counts.hits)) << "\n";
+    }
     csv.flush();
   }
   csv.close();
