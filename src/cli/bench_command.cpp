@@ -62,6 +62,7 @@ struct BenchArguments {
   int runs = 5;
   std::string json;
   std::string scaling;  // CSV of the scaling study instead of the scenes
+  std::size_t scaling_up_to = 1u << 30;  // its largest teapot, in triangles
   std::string test = "moller-trumbore";  // the engine's: moller-trumbore or optimized
   AcceleratorArguments accelerator = quickestTree();
   AcceleratorChoice choice;  // from accelerator, once parsed (for a scene of no triangles)
@@ -388,6 +389,7 @@ void scalingStudy(const BenchArguments& a) {
   for (int n : {4, 6, 10, 20, 40, 80, 160}) {
     const Mesh mesh = makeTeapot(n);
     const TriangleSoup soup(mesh);
+    if (soup.size() > a.scaling_up_to) break;
     std::cerr << "scaling: " << soup.size() << " triangles\n";
     std::vector<Measurement> brute, classic, measurements;
     const BruteForce brute_force(soup);
@@ -760,8 +762,13 @@ void addBenchCommand(CLI::App& app) {
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
   command->add_option("--json", a->json, "also write the results as JSON");
-  command->add_option("--scaling", a->scaling,
-                      "instead: the scaling study (teapots of 1,000 to 1.6 million triangles) as CSV");
+  CLI::Option* scaling = command->add_option(
+      "--scaling", a->scaling, "instead: the scaling study (teapots of 1,000 to 1.6 million triangles) as CSV");
+  command->add_option("--scaling-up-to", a->scaling_up_to,
+                      "with --scaling: only the teapots of at most this many triangles (992, 2,256, 6,320, 25,440, "
+                      "102,080, 408,960, 1,637,120)")
+      ->check(CLI::PositiveNumber)
+      ->needs(scaling);
   command->add_option("--versus", a->versus,
                       "instead: compare the bench's tree with one of these k-d tree options applied on top (one "
                       "string, e.g. \"--intersection-cost 0.5\"), image by image in turns, one thread");

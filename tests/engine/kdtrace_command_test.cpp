@@ -9,7 +9,11 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
 
 namespace kdtrace {
 namespace {
@@ -330,6 +334,41 @@ TEST_F(KdtraceCommand, BenchComparesTwoTreesImageByImage) {
   CommandResult both = run("bench --versus \"--intersection-cost 2\" --scaling s.csv");
   EXPECT_NE(both.exit_code, 0);
   EXPECT_NE(both.err.find("are three studies"), std::string::npos) << both.err;
+}
+
+// The scaling study up to the teapot of 2,256 triangles, one run each: a
+// row for each system and teapot (Embree's where the build found it),
+// brute force building nothing, every figure positive and finite, and no
+// part file left behind. --scaling-up-to alone is an error.
+TEST_F(KdtraceCommand, ScalingStudyWritesARowPerSystemAndTeapot) {
+  CommandResult result = run("bench --scaling s.csv --scaling-up-to 2500 --runs 1");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  std::istringstream csv(readFile(directory + "/s.csv"));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "system,triangles,build_seconds,trace_seconds_per_ray");
+  std::map<std::string, std::vector<std::string>> teapots;  // by system
+  while (std::getline(csv, line)) {
+    std::istringstream row(line);
+    std::string system, triangles, build, per_ray;
+    std::getline(row, system, ',');
+    std::getline(row, triangles, ',');
+    std::getline(row, build, ',');
+    std::getline(row, per_ray);
+    teapots[system].push_back(triangles);
+    EXPECT_TRUE(std::stod(per_ray) > 0 && std::isfinite(std::stod(per_ray))) << line;
+    if (system == "brute") EXPECT_EQ(std::stod(build), 0) << line;
+    else EXPECT_TRUE(std::stod(build) > 0 && std::isfinite(std::stod(build))) << line;
+  }
+  const std::vector<std::string> both = {"992", "2256"};
+  for (const char* system : {"brute", "classic", "kdtrace"}) EXPECT_EQ(teapots[system], both) << system;
+  const bool with_embree = teapots.count("embree") > 0;
+  if (with_embree) EXPECT_EQ(teapots["embree"], both);
+  EXPECT_EQ(teapots.size(), with_embree ? 4u : 3u);
+  EXPECT_FALSE(std::ifstream(directory + "/s.csv.part").good());
+  CommandResult alone = run("bench --scaling-up-to 2500");
+  EXPECT_NE(alone.exit_code, 0);
+  EXPECT_NE(alone.err.find("--scaling-up-to requires --scaling"), std::string::npos) << alone.err;
 }
 
 // --by-kind splits the bench's image by kind of ray and traces each kind
