@@ -376,10 +376,10 @@ struct ScalingStructures {
 // with the course's test, the bench's tree with its own, and Embree. The
 // medians of runs builds and runs images of each, the bench's tree and
 // Embree tracing in turns as in a scene's bench. The classic tree traces
-// its images apart (on the 1.6 M teapot one takes some 20 s, after which
-// the next system's image would start with caches full of the classic
-// tree); brute force, which builds nothing, traces one image, and only
-// while that takes seconds, not hours.
+// its images apart, after them (on the 1.6 M teapot one takes some 20 s,
+// after which the next system's image would start with caches full of the
+// classic tree); brute force, which builds nothing, traces one image
+// before the builds, and only while that takes seconds, not hours.
 void scalingStudy(const BenchArguments& a) {
   std::ofstream csv(a.scaling + ".part");
   csv << "system,triangles,build_seconds,trace_seconds_per_ray\n";
@@ -399,9 +399,6 @@ void scalingStudy(const BenchArguments& a) {
                      [&] { return SingleRayWorker<BruteQueries>{BruteQueries(brute_force)}; }, brute);
     traceInTurns(1, brute);
     const ScalingStructures built(mesh, soup, a);
-    addEngineMeasurements<OptimizedTest>(*built.classic, median(built.classic_builds), camera, lighting, 256, 1, single,
-                                         classic, "classic");
-    traceInTurns(a.runs, classic);
     withEngineTest(a.test, [&](auto test) {
       addEngineMeasurements<decltype(test)>(*built.engine, median(built.engine_builds), camera, lighting, 256, 1,
                                             single, measurements);
@@ -410,6 +407,9 @@ void scalingStudy(const BenchArguments& a) {
     addEmbreeMeasurements(*built.embree, median(built.embree_builds), camera, lighting, 256, 1, single, measurements);
 #endif
     traceInTurns(a.runs, measurements);
+    addEngineMeasurements<OptimizedTest>(*built.classic, median(built.classic_builds), camera, lighting, 256, 1, single,
+                                         classic, "classic");
+    traceInTurns(a.runs, classic);
     for (const std::vector<Measurement>* group : {&brute, &classic, &measurements}) {
       for (const Measurement& m : *group)
         csv << m.system << "," << soup.size() << "," << m.build_seconds << ","
