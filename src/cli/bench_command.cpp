@@ -301,6 +301,9 @@ nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments&
     j["threads"] = m.threads;
     j["build_seconds"] = m.build_seconds;
     j["trace_ms"] = seconds * 1000;
+    // The images' spread, to tell a quiet run from a disturbed one.
+    j["trace_ms_least"] = *std::min_element(m.times.begin(), m.times.end()) * 1000;
+    j["trace_ms_most"] = *std::max_element(m.times.begin(), m.times.end()) * 1000;
     j["mrays_per_second"] = rays / seconds / 1e6;
     j["hits"] = m.counts.hits;
     j["occluded"] = m.counts.occluded;

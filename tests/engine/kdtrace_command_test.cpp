@@ -149,8 +149,11 @@ TEST_F(KdtraceCommand, BenchReportsEverySystemsFigures) {
   EXPECT_EQ(scene["triangles"], 6320);
   int engine_rows = 0;
   for (const auto& r : scene["results"]) {
-    for (const char* key : {"system", "mode", "threads", "build_seconds", "trace_ms", "mrays_per_second", "hits", "occluded"})
+    for (const char* key : {"system", "mode", "threads", "build_seconds", "trace_ms", "trace_ms_least", "trace_ms_most",
+                            "mrays_per_second", "hits", "occluded"})
       EXPECT_TRUE(r.contains(key)) << key;
+    EXPECT_LE(r["trace_ms_least"].get<double>(), r["trace_ms"].get<double>());
+    EXPECT_GE(r["trace_ms_most"].get<double>(), r["trace_ms"].get<double>());
     if (r["system"] != "kdtrace") continue;
     ++engine_rows;
     EXPECT_NEAR(r["hits"].get<double>(), 17367, 10);
