@@ -11,6 +11,7 @@
 // Both return exactly brute force's answer: among hits at the same t the
 // triangle with the highest index wins, as in brute force's loop.
 
+#include "accel/kd/child_order.h"
 #include "accel/kd/kd_tree.h"
 #include "accel/kd/leaf_block_test.h"
 #include "accel/kd/leaf_cluster.h"
@@ -394,9 +395,7 @@ private:
     const int axis = node.axis();
     const float t_split = (node.split - ray.origin[axis]) * ray.inverse_direction[axis];
     const std::uint32_t below = current.node + 1, above = node.aboveChild();
-    const bool below_first = !ray.above_first[axis];
-    const std::uint32_t first = below_first ? below : above;
-    const std::uint32_t second = below_first ? above : below;
+    const auto [first, second] = childOrder(!ray.above_first[axis], below, above);
     if (t_split > current.t_exit * kSlabSlack) {
       current.node = first;
       return 1;
@@ -413,9 +412,7 @@ private:
   // Tight boxes: each child's own box cuts the ray's interval.
   int chooseByBoxes(const KdNode& node, TraversalEntry& current, const Ray& ray, float t_max,
                     TraversalEntry& far) const {
-    const bool below_first = ray.direction[node.axis()] >= 0;
-    const std::uint32_t first = below_first ? current.node + 1 : node.aboveChild();
-    const std::uint32_t second = below_first ? node.aboveChild() : current.node + 1;
+    const auto [first, second] = childOrder(ray.direction[node.axis()] >= 0, current.node + 1, node.aboveChild());
     TraversalEntry a{first, 0, 0}, b{second, 0, 0};
     const float t_end = std::min(t_max * kHitSlack, current.t_exit);
     bool hit_a = clipToBox(a, ray, current.t_enter, t_end);

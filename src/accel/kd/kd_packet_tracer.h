@@ -169,7 +169,7 @@ private:
         const Lanes first_exit = min(t_exit, t_split + margin);
         const Lanes second_enter = max(t_enter, t_split - margin);
         const std::uint32_t below = node + 1, above = n.aboveChild();
-        const std::uint32_t first = positive[axis] ? below : above, second = positive[axis] ? above : below;
+        const auto [first, second] = childOrder(positive[axis], below, above);
         // Empty leaves are neither visited nor pushed.
         const bool in_first = !nodes[first].isEmptyLeaf() && (live & lessEqual(t_enter, first_exit)).mask() != 0;
         const bool in_second = !nodes[second].isEmptyLeaf() && (live & lessEqual(second_enter, t_exit)).mask() != 0;
