@@ -327,19 +327,21 @@ private:
   }
 
   // Where the ray leaves the cell (by the first of its far sides), and the
-  // node beyond that face.
+  // node beyond that face. Each far face's rope is read beside its t, so
+  // that the next cell's index is chosen with the t rather than loaded
+  // after the comparisons have found the axis.
   static float exitFromCell(const NodeRopes& ropes, const AxisRay& ray, std::uint32_t& beyond) {
     float t_exit = std::numeric_limits<float>::infinity();
-    int exit_axis = 0;
+    beyond = ropes.beyond[0][ray.above_first[0] ? 0 : 1];
     for (int axis = 0; axis < 3; ++axis) {
       const float far = ray.above_first[axis] ? ropes.cell.lo[axis] : ropes.cell.hi[axis];
       const float t = (far - ray.origin[axis]) * ray.inverse_direction[axis];
+      const std::uint32_t next = ropes.beyond[axis][ray.above_first[axis] ? 0 : 1];
       if (t < t_exit) {
         t_exit = t;
-        exit_axis = axis;
+        beyond = next;
       }
     }
-    beyond = ropes.beyond[exit_axis][ray.above_first[exit_axis] ? 0 : 1];
     return t_exit;
   }
 
