@@ -332,6 +332,7 @@ private:
   // after the comparisons have found the axis.
   static float exitFromCell(const NodeRopes& ropes, const AxisRay& ray, std::uint32_t& beyond) {
     float t_exit = std::numeric_limits<float>::infinity();
+    // The x face's where no t lies below infinity.
     beyond = ropes.beyond[0][ray.above_first[0] ? 0 : 1];
     for (int axis = 0; axis < 3; ++axis) {
       const float far = ray.above_first[axis] ? ropes.cell.lo[axis] : ropes.cell.hi[axis];
