@@ -18,10 +18,9 @@ struct ChildOrder {
 // predictor gets right for a ray's whole walk (its signs do not change),
 // the next node is fetched as soon as its index is known. On the AMD EPYC
 // (Zen 3) single rays took 0.92 to 0.96 of the time and packets of eight
-// 0.93 to 0.97 (the bench in turns with and without; docs/
-// performance-log.md, 2026-12-24). The empty asm hides the two values from
-// the optimiser, so that it cannot merge the branch's two sides into
-// conditional moves.
+// 0.93 to 0.97 (the bench in turns with and without; the performance log,
+// 2026-12-24). The empty asm hides the two values from the optimiser, so
+// that it cannot merge the branch's two sides into conditional moves.
 [[gnu::always_inline]] inline ChildOrder childOrder(bool below_first, std::uint32_t below, std::uint32_t above) {
   ChildOrder order{below, above};
   if (!below_first) {
