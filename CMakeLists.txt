@@ -65,6 +65,7 @@ target_compile_options(kdtrace_engine PUBLIC -ffp-contract=off)
 
 add_executable(kdtrace
   src/cli/accelerator_options.cpp
+  src/bench/core_probe.cpp
   src/cli/bench_command.cpp
   src/cli/commands.cpp
   src/cli/main.cpp

@@ -5,6 +5,7 @@
 // load spreads over all of them, and each figure is the median of the runs.
 
 #include "accel/kd/event_lanes.h"
+#include "bench/core_probe.h"
 #include "bench/engine_packet_worker.h"
 #include "bench/engine_queries.h"
 #include "bench/parallel_tracer.h"
@@ -191,14 +192,17 @@ void addEmbreeMeasurements(const EmbreeScene& e, double build, const Camera& cam
 #endif
 
 // Traces every measurement's image runs times, the measurements taking
-// turns. Under callgrind with --instr-atstart=no only these traces are
-// counted: with --systems and --modes naming one, the instructions (and
+// turns, and returns the core probe timed before each run
+// (core_probe.h). Under callgrind with --instr-atstart=no only these traces
+// are counted: with --systems and --modes naming one, the instructions (and
 // simulated cache misses) of its images alone.
-void traceInTurns(int runs, std::vector<Measurement>& measurements) {
+std::vector<double> traceInTurns(int runs, std::vector<Measurement>& measurements) {
+  std::vector<double> core_probes;
 #ifdef KDTRACE_HAVE_CALLGRIND
   CALLGRIND_START_INSTRUMENTATION;
 #endif
   for (int run = 0; run < runs; ++run) {
+    core_probes.push_back(coreProbeNanoseconds());
     for (Measurement& m : measurements) {
       auto start = std::chrono::steady_clock::now();
       m.counts = m.trace();
@@ -208,6 +212,7 @@ void traceInTurns(int runs, std::vector<Measurement>& measurements) {
 #ifdef KDTRACE_HAVE_CALLGRIND
   CALLGRIND_STOP_INSTRUMENTATION;
 #endif
+  return core_probes;
 }
 
 // The scene's camera and light: the course's, or framing the scene.
@@ -279,7 +284,7 @@ nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments&
     addEmbreeMeasurements(*embree[i], median(embree_builds[i]), camera, lighting, size, a.threads[i], a.modes,
                           measurements);
 #endif
-  traceInTurns(a.runs, measurements);
+  const std::vector<double> core_probes = traceInTurns(a.runs, measurements);
   nlohmann::ordered_json result;
   result["scene"] = scene.name;
   result["triangles"] = scene.mesh.triangles.size();
@@ -292,6 +297,7 @@ nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments&
 #ifdef KDTRACE_HAVE_EMBREE
   if (with_embree) result["embree_bytes_per_triangle"] = double(embree.front()->bvhBytes()) / double(soup.size());
 #endif
+  result["core_probe_ns"] = core_probes;
   for (const Measurement& m : measurements) {
     const double seconds = median(m.times);
     const double rays = double(size) * size + double(m.counts.hits);
@@ -304,6 +310,8 @@ nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments&
     // The images' spread, to tell a quiet run from a disturbed one.
     j["trace_ms_least"] = *std::min_element(m.times.begin(), m.times.end()) * 1000;
     j["trace_ms_most"] = *std::max_element(m.times.begin(), m.times.end()) * 1000;
+    // Run by run, beside the scene's core probes.
+    for (double time : m.times) j["trace_ms_runs"].push_back(time * 1000);
     j["mrays_per_second"] = rays / seconds / 1e6;
     j["hits"] = m.counts.hits;
     j["occluded"] = m.counts.occluded;
@@ -344,6 +352,11 @@ void printScene(const nlohmann::ordered_json& s) {
                 static_cast<unsigned long long>(r["hits"].get<std::uint64_t>()),
                 static_cast<unsigned long long>(r["occluded"].get<std::uint64_t>()), ratio.c_str());
   }
+  const std::vector<double> probes = s["core_probe_ns"].get<std::vector<double>>();
+  std::printf("  core probe before the runs: %.2f least, %.2f median, %.2f most ns a round (higher: the core was "
+              "shared)\n",
+              *std::min_element(probes.begin(), probes.end()), median(probes),
+              *std::max_element(probes.begin(), probes.end()));
 }
 
 // The scaling study's structures over one teapot, built as a scene's bench

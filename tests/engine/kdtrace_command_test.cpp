@@ -138,20 +138,31 @@ TEST_F(KdtraceCommand, BadInputFailsWithOneLineAndNoImage) {
   }
 }
 
-// The benchmark on the small teapot, one run: it traces the course's image
-// (Embree beside it when the build found Embree) and writes its figures.
+// The benchmark on the small teapot, two runs: it traces the course's image
+// (Embree beside it when the build found Embree) and writes its figures,
+// run by run beside the core probe timed before each run.
 TEST_F(KdtraceCommand, BenchReportsEverySystemsFigures) {
-  CommandResult result = run("bench --scenes teapot --runs 1 --threads 1 2 --json bench.json");
+  CommandResult result = run("bench --scenes teapot --runs 2 --threads 1 2 --json bench.json");
   ASSERT_EQ(result.exit_code, 0) << result.err;
   nlohmann::json bench = json("bench.json");
   ASSERT_EQ(bench["scenes"].size(), 1u);
   const nlohmann::json& scene = bench["scenes"][0];
   EXPECT_EQ(scene["triangles"], 6320);
+  ASSERT_EQ(scene["core_probe_ns"].size(), 2u);
+  for (const auto& probe : scene["core_probe_ns"]) {
+    EXPECT_GT(probe.get<double>(), 0.01);  // half a million rounds of four chains take some time
+    EXPECT_LT(probe.get<double>(), 1000);
+  }
+  EXPECT_NE(result.out.find("core probe before the runs: "), std::string::npos) << result.out;
   int engine_rows = 0;
   for (const auto& r : scene["results"]) {
     for (const char* key : {"system", "mode", "threads", "build_seconds", "trace_ms", "trace_ms_least", "trace_ms_most",
-                            "mrays_per_second", "hits", "occluded"})
+                            "trace_ms_runs", "mrays_per_second", "hits", "occluded"})
       EXPECT_TRUE(r.contains(key)) << key;
+    const std::vector<double> runs = r["trace_ms_runs"].get<std::vector<double>>();
+    ASSERT_EQ(runs.size(), 2u);
+    EXPECT_EQ(r["trace_ms_least"].get<double>(), std::min(runs[0], runs[1]));
+    EXPECT_EQ(r["trace_ms_most"].get<double>(), std::max(runs[0], runs[1]));
     EXPECT_LE(r["trace_ms_least"].get<double>(), r["trace_ms"].get<double>());
     EXPECT_GE(r["trace_ms_most"].get<double>(), r["trace_ms"].get<double>());
     if (r["system"] != "kdtrace") continue;

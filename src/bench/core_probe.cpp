@@ -1,0 +1,25 @@
+#include "bench/core_probe.h"
+
+#include <chrono>
+#include <cstdint>
+
+namespace kdtrace {
+
+double coreProbeNanoseconds() {
+  constexpr long kRounds = 1 << 19;
+  std::uint64_t a = 1, b = 2, c = 3, d = 4;
+  const auto start = std::chrono::steady_clock::now();
+  for (long round = 0; round < kRounds; ++round) {
+    a = a * 3 + 1;
+    b = b * 5 + 1;
+    c = c * 7 + 1;
+    d = d * 9 + 1;
+    // Keeps the chains in registers and the loop as written: without it
+    // the compiler may fold or vectorise the rounds.
+    asm volatile("" : "+r"(a), "+r"(b), "+r"(c), "+r"(d));
+  }
+  const std::chrono::duration<double, std::nano> elapsed = std::chrono::steady_clock::now() - start;
+  return elapsed.count() / kRounds;
+}
+
+}  // namespace kdtrace
