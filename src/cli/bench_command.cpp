@@ -395,10 +395,12 @@ struct ScalingStructures {
 // its images apart, after them (on the 1.6 M teapot one takes some 20 s,
 // after which the next system's image would start with caches full of the
 // classic tree); brute force, which builds nothing, traces one image
-// before the builds, and only while that takes seconds, not hours.
+// before the builds, and only while that takes seconds, not hours. Each row
+// gives the median core probe (core_probe.h) of the runs its images were
+// traced in, so that a row measured on a shared core can be told apart.
 void scalingStudy(const BenchArguments& a) {
   std::ofstream csv(a.scaling + ".part");
-  csv << "system,triangles,build_seconds,trace_seconds_per_ray\n";
+  csv << "system,triangles,build_seconds,trace_seconds_per_ray,core_probe_ns\n";
   const Camera camera = Camera::course(256, 256);
   const CourseLighting lighting;
   const std::vector<std::string> single = {"single"};
@@ -413,7 +415,7 @@ void scalingStudy(const BenchArguments& a) {
     if (soup.size() <= 7000)
       addMeasurement("brute", "single", single, 1, 0.0, camera, lighting, 256,
                      [&] { return SingleRayWorker<BruteQueries>{BruteQueries(brute_force)}; }, brute);
-    traceInTurns(1, brute);
+    const std::vector<double> brute_probes = traceInTurns(1, brute);
     const ScalingStructures built(mesh, soup, a);
     withEngineTest(a.test, [&](auto test) {
       addEngineMeasurements<decltype(test)>(*built.engine, median(built.engine_builds), camera, lighting, 256, 1,
@@ -422,14 +424,16 @@ void scalingStudy(const BenchArguments& a) {
 #ifdef KDTRACE_HAVE_EMBREE
     addEmbreeMeasurements(*built.embree, median(built.embree_builds), camera, lighting, 256, 1, single, measurements);
 #endif
-    traceInTurns(a.runs, measurements);
+    const std::vector<double> probes = traceInTurns(a.runs, measurements);
     addEngineMeasurements<OptimizedTest>(*built.classic, median(built.classic_builds), camera, lighting, 256, 1, single,
                                          classic, "classic");
-    traceInTurns(a.runs, classic);
-    for (const std::vector<Measurement>* group : {&brute, &classic, &measurements}) {
+    const std::vector<double> classic_probes = traceInTurns(a.runs, classic);
+    const std::pair<const std::vector<Measurement>*, const std::vector<double>*> groups[] = {
+        {&brute, &brute_probes}, {&classic, &classic_probes}, {&measurements, &probes}};
+    for (const auto& [group, group_probes] : groups) {
       for (const Measurement& m : *group)
         csv << m.system << "," << soup.size() << "," << m.build_seconds << ","
-            << median(m.times) / (256.0 * 256 + double(m.counts.hits)) << "\n";
+            << median(m.times) / (256.0 * 256 + double(m.counts.hits)) << "," << median(*group_probes) << "\n";
     }
     csv.flush();
   }

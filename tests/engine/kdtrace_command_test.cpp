@@ -360,17 +360,19 @@ TEST_F(KdtraceCommand, ScalingStudyWritesARowPerSystemAndTeapot) {
   std::istringstream csv(readFile(directory + "/s.csv"));
   std::string line;
   std::getline(csv, line);
-  EXPECT_EQ(line, "system,triangles,build_seconds,trace_seconds_per_ray");
+  EXPECT_EQ(line, "system,triangles,build_seconds,trace_seconds_per_ray,core_probe_ns");
   std::map<std::string, std::vector<std::string>> teapots;  // by system
   while (std::getline(csv, line)) {
     std::istringstream row(line);
-    std::string system, triangles, build, per_ray;
+    std::string system, triangles, build, per_ray, probe;
     std::getline(row, system, ',');
     std::getline(row, triangles, ',');
     std::getline(row, build, ',');
-    std::getline(row, per_ray);
+    std::getline(row, per_ray, ',');
+    std::getline(row, probe);
     teapots[system].push_back(triangles);
     EXPECT_TRUE(std::stod(per_ray) > 0 && std::isfinite(std::stod(per_ray))) << line;
+    EXPECT_TRUE(std::stod(probe) > 0.01 && std::stod(probe) < 1000) << line;
     if (system == "brute") EXPECT_EQ(std::stod(build), 0) << line;
     else EXPECT_TRUE(std::stod(build) > 0 && std::isfinite(std::stod(build))) << line;
   }
