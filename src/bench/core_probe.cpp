@@ -1,5 +1,7 @@
 #include "bench/core_probe.h"
 
+#include <sched.h>
+
 #include <chrono>
 #include <cstdint>
 
@@ -20,6 +22,22 @@ double coreProbeNanoseconds() {
   }
   const std::chrono::duration<double, std::nano> elapsed = std::chrono::steady_clock::now() - start;
   return elapsed.count() / kRounds;
+}
+
+std::vector<double> coreProbesNanoseconds() {
+  cpu_set_t allowed;
+  if (sched_getaffinity(0, sizeof allowed, &allowed) != 0) return {coreProbeNanoseconds()};
+  std::vector<double> probes;
+  for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu) {
+    if (!CPU_ISSET(cpu, &allowed)) continue;
+    cpu_set_t one;
+    CPU_ZERO(&one);
+    CPU_SET(cpu, &one);
+    if (sched_setaffinity(0, sizeof one, &one) == 0) probes.push_back(coreProbeNanoseconds());
+  }
+  sched_setaffinity(0, sizeof allowed, &allowed);
+  if (probes.empty()) probes.push_back(coreProbeNanoseconds());
+  return probes;
 }
 
 }  // namespace kdtrace

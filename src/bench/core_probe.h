@@ -1,22 +1,30 @@
 #pragma once
-// How much of its core the bench's thread has. A virtual machine's core may
-// be one hyperthread of a physical core whose other hyperthread runs
-// someone else's work; the two then share the core's arithmetic units,
-// caches and branch predictors. On the AMD EPYC KVM guest of the
-// performance log (2026-12-24) the engine's single rays then took 1.5 to
-// 1.7 times as long and Embree's 1.15 to 1.3: the course teapot's ratio
-// went from 0.94 to about 1.3. A bench figure means little without knowing which of the
-// two machines it was measured on, so the bench times this probe before
-// each run of its images and reports it.
+// How much of its cores the bench has. A virtual machine's core may be one
+// hyperthread of a physical core whose other hyperthread runs someone
+// else's work; the two then share the core's arithmetic units, caches and
+// branch predictors. On the AMD EPYC KVM guest of the performance log
+// (2026-12-24) the engine's single rays then took 1.5 to 1.7 times as long
+// and Embree's 1.15 to 1.3: the course teapot's ratio went from 0.94 to
+// about 1.3. Each of the guest's cores is shared or not on its own, from
+// moment to moment. A bench figure means little without knowing which
+// machine it was measured on, so the bench times this probe on every core
+// before each run of its images and reports it.
+
+#include <vector>
 
 namespace kdtrace {
 
-// Nanoseconds per round of a loop of four independent integer chains, which
-// keeps all of the core's arithmetic units busy: alone on its core a
-// thread runs it at the core's full rate; with the other hyperthread busy,
-// at up to half of it. (A single chain of dependent operations, which
-// waits on each result, runs at the same rate either way.) About half a
-// million rounds: a millisecond at most.
+// Nanoseconds per round of a loop of four independent integer chains, on
+// the calling thread's core. The loop keeps all of the core's arithmetic
+// units busy: alone on its core a thread runs it at the core's full rate;
+// with the other hyperthread busy, at up to half of it. (A single chain of
+// dependent operations, which waits on each result, runs at the same rate
+// either way.) About half a million rounds: a millisecond at most.
 double coreProbeNanoseconds();
+
+// The probe on each core the process may run on, in the order of their
+// numbers: the calling thread moves to each in turn, then back to the
+// cores it was allowed before.
+std::vector<double> coreProbesNanoseconds();
 
 }  // namespace kdtrace

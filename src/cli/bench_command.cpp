@@ -191,18 +191,21 @@ void addEmbreeMeasurements(const EmbreeScene& e, double build, const Camera& cam
 }
 #endif
 
+// The core probes timed before each run of images: [run][core].
+using CoreProbes = std::vector<std::vector<double>>;
+
 // Traces every measurement's image runs times, the measurements taking
-// turns, and returns the core probe timed before each run
+// turns, and returns the core probes timed on every core before each run
 // (core_probe.h). Under callgrind with --instr-atstart=no only these traces
 // are counted: with --systems and --modes naming one, the instructions (and
 // simulated cache misses) of its images alone.
-std::vector<double> traceInTurns(int runs, std::vector<Measurement>& measurements) {
-  std::vector<double> core_probes;
+CoreProbes traceInTurns(int runs, std::vector<Measurement>& measurements) {
+  CoreProbes core_probes;
 #ifdef KDTRACE_HAVE_CALLGRIND
   CALLGRIND_START_INSTRUMENTATION;
 #endif
   for (int run = 0; run < runs; ++run) {
-    core_probes.push_back(coreProbeNanoseconds());
+    core_probes.push_back(coreProbesNanoseconds());
     for (Measurement& m : measurements) {
       auto start = std::chrono::steady_clock::now();
       m.counts = m.trace();
@@ -284,7 +287,7 @@ nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments&
     addEmbreeMeasurements(*embree[i], median(embree_builds[i]), camera, lighting, size, a.threads[i], a.modes,
                           measurements);
 #endif
-  const std::vector<double> core_probes = traceInTurns(a.runs, measurements);
+  const CoreProbes core_probes = traceInTurns(a.runs, measurements);
   nlohmann::ordered_json result;
   result["scene"] = scene.name;
   result["triangles"] = scene.mesh.triangles.size();
@@ -352,11 +355,23 @@ void printScene(const nlohmann::ordered_json& s) {
                 static_cast<unsigned long long>(r["hits"].get<std::uint64_t>()),
                 static_cast<unsigned long long>(r["occluded"].get<std::uint64_t>()), ratio.c_str());
   }
-  const std::vector<double> probes = s["core_probe_ns"].get<std::vector<double>>();
-  std::printf("  core probe before the runs: %.2f least, %.2f median, %.2f most ns a round (higher: the core was "
-              "shared)\n",
-              *std::min_element(probes.begin(), probes.end()), median(probes),
-              *std::max_element(probes.begin(), probes.end()));
+  const CoreProbes probes = s["core_probe_ns"].get<CoreProbes>();
+  std::printf("  core probe before the runs, ns a round (least / median / most; higher: the core was shared):");
+  for (std::size_t core = 0; core < probes.front().size(); ++core) {
+    std::vector<double> runs;
+    for (const std::vector<double>& run : probes) runs.push_back(run[core]);
+    std::printf("%s core %zu %.2f / %.2f / %.2f", core == 0 ? "" : ",", core,
+                *std::min_element(runs.begin(), runs.end()), median(runs), *std::max_element(runs.begin(), runs.end()));
+  }
+  std::printf("\n");
+}
+
+// The median over the runs of the busier core's probe: a one-thread image
+// may run on any of the cores.
+double busierCoreMedian(const CoreProbes& probes) {
+  std::vector<double> busier;
+  for (const std::vector<double>& run : probes) busier.push_back(*std::max_element(run.begin(), run.end()));
+  return median(busier);
 }
 
 // The scaling study's structures over one teapot, built as a scene's bench
@@ -396,7 +411,7 @@ struct ScalingStructures {
 // after which the next system's image would start with caches full of the
 // classic tree); brute force, which builds nothing, traces one image
 // before the builds, and only while that takes seconds, not hours. Each row
-// gives the median core probe (core_probe.h) of the runs its images were
+// gives the core probe (busierCoreMedian) of the runs its images were
 // traced in, so that a row measured on a shared core can be told apart.
 void scalingStudy(const BenchArguments& a) {
   std::ofstream csv(a.scaling + ".part");
@@ -415,7 +430,7 @@ void scalingStudy(const BenchArguments& a) {
     if (soup.size() <= 7000)
       addMeasurement("brute", "single", single, 1, 0.0, camera, lighting, 256,
                      [&] { return SingleRayWorker<BruteQueries>{BruteQueries(brute_force)}; }, brute);
-    const std::vector<double> brute_probes = traceInTurns(1, brute);
+    const CoreProbes brute_probes = traceInTurns(1, brute);
     const ScalingStructures built(mesh, soup, a);
     withEngineTest(a.test, [&](auto test) {
       addEngineMeasurements<decltype(test)>(*built.engine, median(built.engine_builds), camera, lighting, 256, 1,
@@ -424,16 +439,17 @@ void scalingStudy(const BenchArguments& a) {
 #ifdef KDTRACE_HAVE_EMBREE
     addEmbreeMeasurements(*built.embree, median(built.embree_builds), camera, lighting, 256, 1, single, measurements);
 #endif
-    const std::vector<double> probes = traceInTurns(a.runs, measurements);
+    const CoreProbes probes = traceInTurns(a.runs, measurements);
     addEngineMeasurements<OptimizedTest>(*built.classic, median(built.classic_builds), camera, lighting, 256, 1, single,
                                          classic, "classic");
-    const std::vector<double> classic_probes = traceInTurns(a.runs, classic);
-    const std::pair<const std::vector<Measurement>*, const std::vector<double>*> groups[] = {
+    const CoreProbes classic_probes = traceInTurns(a.runs, classic);
+    const std::pair<const std::vector<Measurement>*, const CoreProbes*> groups[] = {
         {&brute, &brute_probes}, {&classic, &classic_probes}, {&measurements, &probes}};
     for (const auto& [group, group_probes] : groups) {
       for (const Measurement& m : *group)
         csv << m.system << "," << soup.size() << "," << m.build_seconds << ","
-            << median(m.times) / (256.0 * 256 + double(m.counts.hits)) << "," << median(*group_probes) << "\n";
+            << median(m.times) / (256.0 * 256 + double(m.counts.hits)) << "," << busierCoreMedian(*group_probes)
+            << "\n";
     }
     csv.flush();
   }

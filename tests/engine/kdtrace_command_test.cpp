@@ -12,6 +12,7 @@
 #include <map>
 #include <regex>
 #include <sstream>
+#include <thread>
 #include <string>
 #include <vector>
 
@@ -148,12 +149,16 @@ TEST_F(KdtraceCommand, BenchReportsEverySystemsFigures) {
   ASSERT_EQ(bench["scenes"].size(), 1u);
   const nlohmann::json& scene = bench["scenes"][0];
   EXPECT_EQ(scene["triangles"], 6320);
-  ASSERT_EQ(scene["core_probe_ns"].size(), 2u);
-  for (const auto& probe : scene["core_probe_ns"]) {
-    EXPECT_GT(probe.get<double>(), 0.01);  // half a million rounds of four chains take some time
-    EXPECT_LT(probe.get<double>(), 1000);
+  ASSERT_EQ(scene["core_probe_ns"].size(), 2u);  // a run's probes, one per core
+  for (const auto& run : scene["core_probe_ns"]) {
+    EXPECT_GE(run.size(), 1u);
+    EXPECT_LE(run.size(), std::max(1u, std::thread::hardware_concurrency()));
+    for (const auto& probe : run) {
+      EXPECT_GT(probe.get<double>(), 0.01);  // half a million rounds of four chains take some time
+      EXPECT_LT(probe.get<double>(), 1000);
+    }
   }
-  EXPECT_NE(result.out.find("core probe before the runs: "), std::string::npos) << result.out;
+  EXPECT_NE(result.out.find("core probe before the runs, ns a round"), std::string::npos) << result.out;
   int engine_rows = 0;
   for (const auto& r : scene["results"]) {
     for (const char* key : {"system", "mode", "threads", "build_seconds", "trace_ms", "trace_ms_least", "trace_ms_most",
