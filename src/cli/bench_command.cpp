@@ -335,6 +335,20 @@ std::string figure(const nlohmann::ordered_json& record, const char* key, const 
   return text;
 }
 
+// The scene's core probes (its "core_probe_ns"), each core's least, median
+// and most over the runs.
+void printCoreProbes(const nlohmann::ordered_json& s) {
+  const CoreProbes probes = s["core_probe_ns"].get<CoreProbes>();
+  std::printf("  core probe before the runs, ns a round (least / median / most; higher: the core was shared):");
+  for (std::size_t core = 0; core < probes.front().size(); ++core) {
+    std::vector<double> runs;
+    for (const std::vector<double>& run : probes) runs.push_back(run[core]);
+    std::printf("%s core %zu %.2f / %.2f / %.2f", core == 0 ? "" : ",", core,
+                *std::min_element(runs.begin(), runs.end()), median(runs), *std::max_element(runs.begin(), runs.end()));
+  }
+  std::printf("\n");
+}
+
 void printScene(const nlohmann::ordered_json& s) {
   std::printf("\n%s: %s triangles, %s, %s camera", s["scene"].get<std::string>().c_str(),
               std::to_string(s["triangles"].get<std::size_t>()).c_str(), s["image"].get<std::string>().c_str(),
@@ -355,15 +369,7 @@ void printScene(const nlohmann::ordered_json& s) {
                 static_cast<unsigned long long>(r["hits"].get<std::uint64_t>()),
                 static_cast<unsigned long long>(r["occluded"].get<std::uint64_t>()), ratio.c_str());
   }
-  const CoreProbes probes = s["core_probe_ns"].get<CoreProbes>();
-  std::printf("  core probe before the runs, ns a round (least / median / most; higher: the core was shared):");
-  for (std::size_t core = 0; core < probes.front().size(); ++core) {
-    std::vector<double> runs;
-    for (const std::vector<double>& run : probes) runs.push_back(run[core]);
-    std::printf("%s core %zu %.2f / %.2f / %.2f", core == 0 ? "" : ",", core,
-                *std::min_element(runs.begin(), runs.end()), median(runs), *std::max_element(runs.begin(), runs.end()));
-  }
-  std::printf("\n");
+  printCoreProbes(s);
 }
 
 // The median over the runs of the busier core's probe: a one-thread image
@@ -555,12 +561,14 @@ struct SetFigures {
 
 // The median seconds of each of `sets` sets of rays, traced runs times, set
 // after set, kdtrace's and Embree's (where compared) in turns: kdtrace(k)
-// and embree(k) trace set k and return the seconds they took.
+// and embree(k) trace set k and return the seconds they took. Each run's
+// core probes are appended to probes.
 template <typename TraceKdtrace, typename TraceEmbree>
 std::vector<SetFigures> timeInTurns(std::size_t sets, int runs, bool compared, TraceKdtrace kdtrace,
-                                    TraceEmbree embree) {
+                                    TraceEmbree embree, CoreProbes& probes) {
   std::vector<std::vector<double>> kdtrace_times(sets), embree_times(sets);
   for (int run = 0; run < runs; ++run) {
+    probes.push_back(coreProbesNanoseconds());
     for (std::size_t k = 0; k < sets; ++k) {
       kdtrace_times[k].push_back(kdtrace(k));
       if (compared) embree_times[k].push_back(embree(k));
@@ -578,11 +586,12 @@ std::vector<SetFigures> timeInTurns(std::size_t sets, int runs, bool compared, T
 // queries.
 template <typename Queries, typename CountingQueries, typename Comparator>
 std::vector<SetFigures> measureSets(const std::vector<RaySet>& sets, const CourseLighting& lighting, int runs,
-                                    Queries& kdtrace, CountingQueries& counting, Comparator* embree) {
+                                    Queries& kdtrace, CountingQueries& counting, Comparator* embree,
+                                    CoreProbes& probes) {
   std::vector<SetFigures> figures = timeInTurns(
       sets.size(), runs, embree != nullptr,
       [&](std::size_t k) { return traceKind(kdtrace, *sets[k].rays, lighting, sets[k].shadows); },
-      [&](std::size_t k) { return traceKind(*embree, *sets[k].rays, lighting, sets[k].shadows); });
+      [&](std::size_t k) { return traceKind(*embree, *sets[k].rays, lighting, sets[k].shadows); }, probes);
   for (std::size_t k = 0; k < sets.size(); ++k) {
     const TraceCounts before = counting.counts();
     traceKind(counting, *sets[k].rays, lighting, sets[k].shadows);
@@ -618,7 +627,7 @@ nlohmann::ordered_json kindRow(const std::string& kind, const char* unit, std::s
 // taking turns; figures per ray.
 template <typename Test, typename Comparator>
 void addSingleRayKinds(const KdAccelerator& engine, const Camera& camera, const CourseLighting& lighting, int size,
-                       int runs, Comparator* embree, nlohmann::ordered_json& kinds) {
+                       int runs, Comparator* embree, nlohmann::ordered_json& kinds, CoreProbes& probes) {
   EngineQueries<KdAccelerator, Test> queries(engine);
   EngineQueries<KdAccelerator, Test, true> counting(engine);
   const RayKinds rays = classifyRays(camera, lighting, size, engine.tree().boxes[0], queries);
@@ -629,7 +638,7 @@ void addSingleRayKinds(const KdAccelerator& engine, const Camera& camera, const 
                                            {&rays.lit, true},
                                            {&rays.shadowed, false},
                                            {&rays.shadowed, true}},
-                                          lighting, runs, queries, counting, embree);
+                                          lighting, runs, queries, counting, embree, probes);
   f[4] -= f[3];
   f[6] -= f[5];
   const bool compared = embree != nullptr;
@@ -646,7 +655,7 @@ void addSingleRayKinds(const KdAccelerator& engine, const Camera& camera, const 
 // per packet.
 template <int Width, typename EngineWorker, typename EmbreeWorker>
 void addPacketKinds(const Camera& camera, const CourseLighting& lighting, int size, int runs, EngineWorker& kdtrace,
-                    EmbreeWorker* embree, nlohmann::ordered_json& kinds) {
+                    EmbreeWorker* embree, nlohmann::ordered_json& kinds, CoreProbes& probes) {
   const std::vector<PixelPacket<Width>> packets = imagePackets<Width>(camera, size);
   std::size_t with_hits = 0;
   for (const PixelPacket<Width>& packet : packets) {
@@ -657,7 +666,7 @@ void addPacketKinds(const Camera& camera, const CourseLighting& lighting, int si
   // Set 0 the primary packets alone, set 1 with their shadow packets.
   std::vector<SetFigures> f = timeInTurns(
       2, runs, embree != nullptr, [&](std::size_t k) { return tracePackets(kdtrace, packets, lighting, k == 1); },
-      [&](std::size_t k) { return tracePackets(*embree, packets, lighting, k == 1); });
+      [&](std::size_t k) { return tracePackets(*embree, packets, lighting, k == 1); }, probes);
   f[1] -= f[0];
   const std::string name = "packets of " + std::to_string(Width);
   kinds.push_back(kindRow(name + ", primary", "packets", packets.size(), f[0], embree != nullptr, false));
@@ -684,9 +693,10 @@ nlohmann::ordered_json kindsOfScene(const BenchScene& scene, const BenchArgument
   result["scene"] = scene.name;
   result["triangles"] = scene.mesh.triangles.size();
   nlohmann::ordered_json& kinds = result["kinds"];
+  CoreProbes probes;
   withEngineTest(a.test, [&](auto test) {
     if (contains(a.modes, "single"))
-      addSingleRayKinds<decltype(test)>(engine, camera, lighting, scene.size, a.runs, embree, kinds);
+      addSingleRayKinds<decltype(test)>(engine, camera, lighting, scene.size, a.runs, embree, kinds, probes);
     const auto packet_kinds = [&](auto lanes) {
       constexpr int kWidth = decltype(lanes)::kWidth;
       EnginePacketWorker<decltype(lanes), decltype(test)> kdtrace_packets(engine);
@@ -696,11 +706,12 @@ nlohmann::ordered_json kindsOfScene(const BenchScene& scene, const BenchArgument
 #else
       decltype(kdtrace_packets)* embree_packets = nullptr;  // no comparator
 #endif
-      addPacketKinds<kWidth>(camera, lighting, scene.size, a.runs, kdtrace_packets, embree_packets, kinds);
+      addPacketKinds<kWidth>(camera, lighting, scene.size, a.runs, kdtrace_packets, embree_packets, kinds, probes);
     };
     if (contains(a.modes, "packet4")) packet_kinds(Lanes4());
     if (contains(a.modes, "packet8")) packet_kinds(Lanes8());
   });
+  result["core_probe_ns"] = probes;
   return result;
 }
 
@@ -722,6 +733,7 @@ void printKinds(const nlohmann::ordered_json& s) {
                 figure(k, "steps", "%.2f").c_str(), figure(k, "box_blocks", "%.2f").c_str(),
                 figure(k, "leaves", "%.2f").c_str(), figure(k, "tests", "%.2f").c_str());
   }
+  printCoreProbes(s);
 }
 
 // Each scene of the arguments through study(scene, a), its figures printed

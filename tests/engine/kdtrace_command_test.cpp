@@ -413,6 +413,10 @@ TEST_F(KdtraceCommand, BenchByKindSplitsTheImagesRays) {
     EXPECT_EQ(kinds[k].contains("embree_ns"), !bench["embree"].is_null()) << names[k];
     EXPECT_EQ(kinds[k].contains("steps"), k < 5) << names[k];  // counted for single rays
   }
+  // The core probes of each run of each group of kinds: the single rays'
+  // and the two packet widths', one run each.
+  EXPECT_EQ(bench["scenes"][0]["core_probe_ns"].size(), 3u);
+  EXPECT_NE(result.out.find("core probe before the runs, ns a round"), std::string::npos) << result.out;
   // A kind the image has no rays of has no figures: a flat scene of one
   // triangle is hit by no ray.
   {
