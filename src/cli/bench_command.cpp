@@ -201,20 +201,20 @@ using CoreProbes = std::vector<std::vector<double>>;
 // simulated cache misses) of its images alone.
 CoreProbes traceInTurns(int runs, std::vector<Measurement>& measurements) {
   CoreProbes core_probes;
-#ifdef KDTRACE_HAVE_CALLGRIND
-  CALLGRIND_START_INSTRUMENTATION;
-#endif
   for (int run = 0; run < runs; ++run) {
-    core_probes.push_back(coreProbesNanoseconds());
+    core_probes.push_back(coreProbesNanoseconds());  // not counted under callgrind
+#ifdef KDTRACE_HAVE_CALLGRIND
+    CALLGRIND_START_INSTRUMENTATION;
+#endif
     for (Measurement& m : measurements) {
       auto start = std::chrono::steady_clock::now();
       m.counts = m.trace();
       m.times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     }
-  }
 #ifdef KDTRACE_HAVE_CALLGRIND
-  CALLGRIND_STOP_INSTRUMENTATION;
+    CALLGRIND_STOP_INSTRUMENTATION;
 #endif
+  }
   return core_probes;
 }
 
@@ -449,14 +449,15 @@ void scalingStudy(const BenchArguments& a) {
     addEngineMeasurements<OptimizedTest>(*built.classic, median(built.classic_builds), camera, lighting, 256, 1, single,
                                          classic, "classic");
     const CoreProbes classic_probes = traceInTurns(a.runs, classic);
-    const std::pair<const std::vector<Measurement>*, const CoreProbes*> groups[] = {
-        {&brute, &brute_probes}, {&classic, &classic_probes}, {&measurements, &probes}};
-    for (const auto& [group, group_probes] : groups) {
-      for (const Measurement& m : *group)
+    const auto write_rows = [&](const std::vector<Measurement>& group, const CoreProbes& group_probes) {
+      for (const Measurement& m : group)
         csv << m.system << "," << soup.size() << "," << m.build_seconds << ","
-            << median(m.times) / (256.0 * 256 + double(m.counts.hits)) << "," << busierCoreMedian(*group_probes)
+            << median(m.times) / (256.0 * 256 + double(m.counts.hits)) << "," << busierCoreMedian(group_probes)
             << "\n";
-    }
+    };
+    write_rows(brute, brute_probes);
+    write_rows(classic, classic_probes);
+    write_rows(measurements, probes);
     csv.flush();
   }
   csv.close();

@@ -12,8 +12,8 @@
 #include <map>
 #include <regex>
 #include <sstream>
-#include <thread>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace kdtrace {
