@@ -35,6 +35,7 @@
 #include <map>
 #include <memory>
 #include <stdexcept>
+#include <string>
 #include <type_traits>
 #include <utility>
 
@@ -372,12 +373,17 @@ void printScene(const nlohmann::ordered_json& s) {
   printCoreProbes(s);
 }
 
-// The median over the runs of the busier core's probe: a one-thread image
-// may run on any of the cores.
-double busierCoreMedian(const CoreProbes& probes) {
-  std::vector<double> busier;
-  for (const std::vector<double>& run : probes) busier.push_back(*std::max_element(run.begin(), run.end()));
-  return median(busier);
+// The medians over the runs of the quietest core's probe and of the
+// busiest's, as "least,most": a one-thread image may run on any of the
+// cores, so a row shows both (1.0,1.0 a quiet machine here, 1.0,1.7 one
+// core shared).
+std::string coreProbeRange(const CoreProbes& probes) {
+  std::vector<double> least, most;
+  for (const std::vector<double>& run : probes) {
+    least.push_back(*std::min_element(run.begin(), run.end()));
+    most.push_back(*std::max_element(run.begin(), run.end()));
+  }
+  return std::to_string(median(least)) + "," + std::to_string(median(most));
 }
 
 // The scaling study's structures over one teapot, built as a scene's bench
@@ -417,11 +423,11 @@ struct ScalingStructures {
 // after which the next system's image would start with caches full of the
 // classic tree); brute force, which builds nothing, traces one image
 // before the builds, and only while that takes seconds, not hours. Each row
-// gives the core probe (busierCoreMedian) of the runs its images were
-// traced in, so that a row measured on a shared core can be told apart.
+// gives the core probes (coreProbeRange) of the runs its images were traced
+// in, so that a row measured on a shared core can be told apart.
 void scalingStudy(const BenchArguments& a) {
   std::ofstream csv(a.scaling + ".part");
-  csv << "system,triangles,build_seconds,trace_seconds_per_ray,core_probe_ns\n";
+  csv << "system,triangles,build_seconds,trace_seconds_per_ray,core_probe_least_ns,core_probe_most_ns\n";
   const Camera camera = Camera::course(256, 256);
   const CourseLighting lighting;
   const std::vector<std::string> single = {"single"};
@@ -452,7 +458,7 @@ void scalingStudy(const BenchArguments& a) {
     const auto write_rows = [&](const std::vector<Measurement>& group, const CoreProbes& group_probes) {
       for (const Measurement& m : group)
         csv << m.system << "," << soup.size() << "," << m.build_seconds << ","
-            << median(m.times) / (256.0 * 256 + double(m.counts.hits)) << "," << busierCoreMedian(group_probes)
+            << median(m.times) / (256.0 * 256 + double(m.counts.hits)) << "," << coreProbeRange(group_probes)
             << "\n";
     };
     write_rows(brute, brute_probes);

@@ -365,19 +365,20 @@ TEST_F(KdtraceCommand, ScalingStudyWritesARowPerSystemAndTeapot) {
   std::istringstream csv(readFile(directory + "/s.csv"));
   std::string line;
   std::getline(csv, line);
-  EXPECT_EQ(line, "system,triangles,build_seconds,trace_seconds_per_ray,core_probe_ns");
+  EXPECT_EQ(line, "system,triangles,build_seconds,trace_seconds_per_ray,core_probe_least_ns,core_probe_most_ns");
   std::map<std::string, std::vector<std::string>> teapots;  // by system
   while (std::getline(csv, line)) {
     std::istringstream row(line);
-    std::string system, triangles, build, per_ray, probe;
+    std::string system, triangles, build, per_ray, least, most;
     std::getline(row, system, ',');
     std::getline(row, triangles, ',');
     std::getline(row, build, ',');
     std::getline(row, per_ray, ',');
-    std::getline(row, probe);
+    std::getline(row, least, ',');
+    std::getline(row, most);
     teapots[system].push_back(triangles);
     EXPECT_TRUE(std::stod(per_ray) > 0 && std::isfinite(std::stod(per_ray))) << line;
-    EXPECT_TRUE(std::stod(probe) > 0.01 && std::stod(probe) < 1000) << line;
+    EXPECT_TRUE(std::stod(least) > 0.01 && std::stod(least) <= std::stod(most) && std::stod(most) < 1000) << line;
     if (system == "brute") EXPECT_EQ(std::stod(build), 0) << line;
     else EXPECT_TRUE(std::stod(build) > 0 && std::isfinite(std::stod(build))) << line;
   }
