@@ -233,6 +233,27 @@ SceneView viewOf(const BenchScene& scene) {
   return {camera, scene.course_camera ? CourseLighting() : CourseLighting::relativeTo(camera, box)};
 }
 
+// The runs whose busiest core probed within a quarter of the quietest
+// run's busiest: the runs on the quietest machine the bench saw (on the AMD
+// EPYC guest, about 1.0 ns a core of its own, up to 2.2 a shared one). One
+// run at least.
+std::vector<bool> quietestRuns(const CoreProbes& probes) {
+  std::vector<double> busiest;
+  for (const std::vector<double>& run : probes) busiest.push_back(*std::max_element(run.begin(), run.end()));
+  const double least = *std::min_element(busiest.begin(), busiest.end());
+  std::vector<bool> quiet;
+  for (double probe : busiest) quiet.push_back(probe <= 1.25 * least);
+  return quiet;
+}
+
+// The median of a's image time over b's, run by run, over the runs marked.
+double medianRatio(const Measurement& a, const Measurement& b, const std::vector<bool>& runs) {
+  std::vector<double> ratios;
+  for (std::size_t run = 0; run < runs.size(); ++run)
+    if (runs[run]) ratios.push_back(a.times[run] / b.times[run]);
+  return median(ratios);
+}
+
 nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments& a) {
   const int size = scene.size;
   const auto [camera, lighting] = viewOf(scene);
@@ -302,6 +323,8 @@ nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments&
   if (with_embree) result["embree_bytes_per_triangle"] = double(embree.front()->bvhBytes()) / double(soup.size());
 #endif
   result["core_probe_ns"] = core_probes;
+  const std::vector<bool> quiet = quietestRuns(core_probes);
+  result["quietest_runs"] = std::count(quiet.begin(), quiet.end(), true);
   for (const Measurement& m : measurements) {
     const double seconds = median(m.times);
     const double rays = double(size) * size + double(m.counts.hits);
@@ -319,8 +342,10 @@ nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments&
     j["mrays_per_second"] = rays / seconds / 1e6;
     j["hits"] = m.counts.hits;
     j["occluded"] = m.counts.occluded;
-    if (const Measurement* e = comparator(measurements, m); e && m.system != "embree")
+    if (const Measurement* e = comparator(measurements, m); e && m.system != "embree") {
       j["ratio_to_embree"] = seconds / median(e->times);
+      j["ratio_to_embree_quietest"] = medianRatio(m, *e, quiet);
+    }
     result["results"].push_back(j);
   }
   return result;
@@ -360,17 +385,21 @@ void printScene(const nlohmann::ordered_json& s) {
   if (s.contains("embree_bytes_per_triangle"))
     std::printf("; Embree's BVH %.1f bytes per triangle", s["embree_bytes_per_triangle"].get<double>());
   std::printf("\n");
-  std::printf("  %-13s %-8s %7s %9s %10s %9s %9s %9s %8s\n", "system", "rays", "threads", "build s", "trace ms",
-              "Mrays/s", "hits", "occluded", "/ embree");
+  std::printf("  %-13s %-8s %7s %9s %10s %9s %9s %9s %8s %9s\n", "system", "rays", "threads", "build s", "trace ms",
+              "Mrays/s", "hits", "occluded", "/ embree", "quietest");
   for (const auto& r : s["results"]) {
     const std::string ratio = figure(r, "ratio_to_embree", "%.2f", "");
-    std::printf("  %-13s %-8s %7d %9.3f %10.2f %9.1f %9llu %9llu %8s\n", r["system"].get<std::string>().c_str(),
+    const std::string quietest = figure(r, "ratio_to_embree_quietest", "%.2f", "");
+    std::printf("  %-13s %-8s %7d %9.3f %10.2f %9.1f %9llu %9llu %8s %9s\n", r["system"].get<std::string>().c_str(),
                 r["mode"].get<std::string>().c_str(), r["threads"].get<int>(), r["build_seconds"].get<double>(),
                 r["trace_ms"].get<double>(), r["mrays_per_second"].get<double>(),
                 static_cast<unsigned long long>(r["hits"].get<std::uint64_t>()),
-                static_cast<unsigned long long>(r["occluded"].get<std::uint64_t>()), ratio.c_str());
+                static_cast<unsigned long long>(r["occluded"].get<std::uint64_t>()), ratio.c_str(), quietest.c_str());
   }
   printCoreProbes(s);
+  std::printf("  quietest: the median of the runs' ratios over the %d runs whose busiest core probed within a "
+              "quarter of the quietest run's\n",
+              s["quietest_runs"].get<int>());
 }
 
 // The medians over the runs of the quietest core's probe and of the

@@ -150,6 +150,8 @@ TEST_F(KdtraceCommand, BenchReportsEverySystemsFigures) {
   const nlohmann::json& scene = bench["scenes"][0];
   EXPECT_EQ(scene["triangles"], 6320);
   ASSERT_EQ(scene["core_probe_ns"].size(), 2u);  // a run's probes, one per core
+  EXPECT_GE(scene["quietest_runs"].get<int>(), 1);
+  EXPECT_LE(scene["quietest_runs"].get<int>(), 2);
   for (const auto& run : scene["core_probe_ns"]) {
     EXPECT_GE(run.size(), 1u);
     EXPECT_LE(run.size(), std::max(1u, std::thread::hardware_concurrency()));
@@ -174,7 +176,11 @@ TEST_F(KdtraceCommand, BenchReportsEverySystemsFigures) {
     ++engine_rows;
     EXPECT_NEAR(r["hits"].get<double>(), 17367, 10);
     EXPECT_NEAR(r["occluded"].get<double>(), 977, 10);
-    if (!bench["embree"].is_null()) EXPECT_TRUE(r.contains("ratio_to_embree"));
+    if (!bench["embree"].is_null()) {
+      EXPECT_TRUE(r.contains("ratio_to_embree"));
+      // The runs on the quietest machine: the run of the least probe at least.
+      EXPECT_GT(r["ratio_to_embree_quietest"].get<double>(), 0);
+    }
   }
   EXPECT_EQ(engine_rows, 6);  // single rays, 4- and 8-wide packets, 1 and 2 threads
   // Both structures' memory: the tree's, and Embree's as its memory
