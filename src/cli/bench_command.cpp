@@ -233,13 +233,19 @@ SceneView viewOf(const BenchScene& scene) {
   return {camera, scene.course_camera ? CourseLighting() : CourseLighting::relativeTo(camera, box)};
 }
 
+// Each run's probe of its busiest core.
+std::vector<double> busiestCores(const CoreProbes& probes) {
+  std::vector<double> busiest;
+  for (const std::vector<double>& run : probes) busiest.push_back(*std::max_element(run.begin(), run.end()));
+  return busiest;
+}
+
 // The runs whose busiest core probed within a quarter of the quietest
 // run's busiest: the runs on the quietest machine the bench saw (on the AMD
 // EPYC guest, about 1.0 ns a core of its own, up to 2.2 a shared one). One
 // run at least.
 std::vector<bool> quietestRuns(const CoreProbes& probes) {
-  std::vector<double> busiest;
-  for (const std::vector<double>& run : probes) busiest.push_back(*std::max_element(run.begin(), run.end()));
+  const std::vector<double> busiest = busiestCores(probes);
   const double least = *std::min_element(busiest.begin(), busiest.end());
   std::vector<bool> quiet;
   for (double probe : busiest) quiet.push_back(probe <= 1.25 * least);
@@ -407,12 +413,9 @@ void printScene(const nlohmann::ordered_json& s) {
 // cores, so a row shows both (1.0,1.0 a quiet machine here, 1.0,1.7 one
 // core shared).
 std::string coreProbeRange(const CoreProbes& probes) {
-  std::vector<double> least, most;
-  for (const std::vector<double>& run : probes) {
-    least.push_back(*std::min_element(run.begin(), run.end()));
-    most.push_back(*std::max_element(run.begin(), run.end()));
-  }
-  return std::to_string(median(least)) + "," + std::to_string(median(most));
+  std::vector<double> quietest;
+  for (const std::vector<double>& run : probes) quietest.push_back(*std::min_element(run.begin(), run.end()));
+  return std::to_string(median(quietest)) + "," + std::to_string(median(busiestCores(probes)));
 }
 
 // The scaling study's structures over one teapot, built as a scene's bench
