@@ -6,7 +6,9 @@
 #include <cstdint>
 
 namespace kdtrace {
+namespace {
 
+// The probe on the calling thread's core.
 double coreProbeNanoseconds() {
   constexpr long kRounds = 1 << 19;
   std::uint64_t a = 1, b = 2, c = 3, d = 4;
@@ -23,6 +25,8 @@ double coreProbeNanoseconds() {
   const std::chrono::duration<double, std::nano> elapsed = std::chrono::steady_clock::now() - start;
   return elapsed.count() / kRounds;
 }
+
+}  // namespace
 
 std::vector<double> coreProbesNanoseconds() {
   cpu_set_t allowed;

@@ -14,17 +14,14 @@
 
 namespace kdtrace {
 
-// Nanoseconds per round of a loop of four independent integer chains, on
-// the calling thread's core. The loop keeps all of the core's arithmetic
-// units busy: alone on its core a thread runs it at the core's full rate;
-// with the other hyperthread busy, at up to half of it. (A single chain of
-// dependent operations, which waits on each result, runs at the same rate
-// either way.) About half a million rounds: a millisecond at most.
-double coreProbeNanoseconds();
-
 // The probe on each core the process may run on, in the order of their
-// numbers: the calling thread moves to each in turn, then back to the
-// cores it was allowed before.
+// numbers: nanoseconds per round of a loop of four independent integer
+// chains, which keeps all of the core's arithmetic units busy. Alone on its
+// core a thread runs it at the core's full rate; with the other hyperthread
+// busy, at up to half of it. (A single chain of dependent operations, which
+// waits on each result, runs at the same rate either way.) About half a
+// million rounds a core, a millisecond at most; the calling thread moves to
+// each core in turn, then back to the cores it was allowed before.
 std::vector<double> coreProbesNanoseconds();
 
 }  // namespace kdtrace

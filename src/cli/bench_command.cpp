@@ -233,11 +233,12 @@ SceneView viewOf(const BenchScene& scene) {
   return {camera, scene.course_camera ? CourseLighting() : CourseLighting::relativeTo(camera, box)};
 }
 
-// Each run's probe of its busiest core.
-std::vector<double> busiestCores(const CoreProbes& probes) {
-  std::vector<double> busiest;
-  for (const std::vector<double>& run : probes) busiest.push_back(*std::max_element(run.begin(), run.end()));
-  return busiest;
+// Each run's probe of its quietest core (pick: least) or of its busiest
+// (most).
+std::vector<double> eachRuns(const CoreProbes& probes, double (*pick)(const std::vector<double>&)) {
+  std::vector<double> figures;
+  for (const std::vector<double>& run : probes) figures.push_back(pick(run));
+  return figures;
 }
 
 // The runs whose busiest core probed within a quarter of the quietest
@@ -245,10 +246,10 @@ std::vector<double> busiestCores(const CoreProbes& probes) {
 // EPYC guest, about 1.0 ns a core of its own, up to 2.2 a shared one). One
 // run at least.
 std::vector<bool> quietestRuns(const CoreProbes& probes) {
-  const std::vector<double> busiest = busiestCores(probes);
-  const double least = *std::min_element(busiest.begin(), busiest.end());
+  const std::vector<double> busiest = eachRuns(probes, most);
+  const double bar = 1.25 * least(busiest);
   std::vector<bool> quiet;
-  for (double probe : busiest) quiet.push_back(probe <= 1.25 * least);
+  for (double probe : busiest) quiet.push_back(probe <= bar);
   return quiet;
 }
 
@@ -341,8 +342,8 @@ nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments&
     j["build_seconds"] = m.build_seconds;
     j["trace_ms"] = seconds * 1000;
     // The images' spread, to tell a quiet run from a disturbed one.
-    j["trace_ms_least"] = *std::min_element(m.times.begin(), m.times.end()) * 1000;
-    j["trace_ms_most"] = *std::max_element(m.times.begin(), m.times.end()) * 1000;
+    j["trace_ms_least"] = least(m.times) * 1000;
+    j["trace_ms_most"] = most(m.times) * 1000;
     // Run by run, beside the scene's core probes.
     for (double time : m.times) j["trace_ms_runs"].push_back(time * 1000);
     j["mrays_per_second"] = rays / seconds / 1e6;
@@ -375,8 +376,7 @@ void printCoreProbes(const nlohmann::ordered_json& s) {
   for (std::size_t core = 0; core < probes.front().size(); ++core) {
     std::vector<double> runs;
     for (const std::vector<double>& run : probes) runs.push_back(run[core]);
-    std::printf("%s core %zu %.2f / %.2f / %.2f", core == 0 ? "" : ",", core,
-                *std::min_element(runs.begin(), runs.end()), median(runs), *std::max_element(runs.begin(), runs.end()));
+    std::printf("%s core %zu %.2f / %.2f / %.2f", core == 0 ? "" : ",", core, least(runs), median(runs), most(runs));
   }
   std::printf("\n");
 }
@@ -413,9 +413,7 @@ void printScene(const nlohmann::ordered_json& s) {
 // cores, so a row shows both (1.0,1.0 a quiet machine here, 1.0,1.7 one
 // core shared).
 std::string coreProbeRange(const CoreProbes& probes) {
-  std::vector<double> quietest;
-  for (const std::vector<double>& run : probes) quietest.push_back(*std::min_element(run.begin(), run.end()));
-  return std::to_string(median(quietest)) + "," + std::to_string(median(busiestCores(probes)));
+  return std::to_string(median(eachRuns(probes, least))) + "," + std::to_string(median(eachRuns(probes, most)));
 }
 
 // The scaling study's structures over one teapot, built as a scene's bench
