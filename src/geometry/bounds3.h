@@ -9,10 +9,15 @@
 
 namespace kdtrace {
 
-// A relative slack of four units in the last place, by which ray intervals
-// are widened wherever rounding must not lose a ray that grazes a box or a
-// split plane, nor a node that holds a hit at exactly the nearest t.
-constexpr float kSlabSlack = 1 + 4 * std::numeric_limits<float>::epsilon();
+// A relative slack of sixteen units in the last place, by which ray
+// intervals are widened wherever rounding must not lose a ray that grazes a
+// box or a split plane, nor a node that holds a hit at exactly the nearest
+// t. Sixteen rather than four: the course camera's ray (66, 72) passes some
+// 5e-7 from the teapot's vertex (-1.5, 2.4, 0), and the Möller-Trumbore test
+// with fused products has it hit a triangle at that corner, in a cell the
+// ray misses by about four units of its t. Brute force, testing every
+// triangle, finds that hit, and so must the trees.
+constexpr float kSlabSlack = 1 + 16 * std::numeric_limits<float>::epsilon();
 
 // The relative slack by which a node that begins beyond the nearest hit so
 // far is still searched. A triangle test's t and a split plane's differ by

@@ -23,6 +23,21 @@ LaneVector<Lanes> cross(const LaneVector<Lanes>& a, const LaneVector<Lanes>& b) 
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
 
+// dot and cross with their products fused into the sums (multiplyAdd,
+// simd_lanes.h): fewer instructions, and one rounding fewer a term where
+// the processor fuses. Not Vec3's arithmetic: for tests written only once,
+// in lanes (moller_trumbore_test.h).
+template <typename Lanes>
+Lanes fusedDot(const LaneVector<Lanes>& a, const LaneVector<Lanes>& b) {
+  return multiplyAdd(a.z, b.z, multiplyAdd(a.y, b.y, a.x * b.x));
+}
+
+template <typename Lanes>
+LaneVector<Lanes> fusedCross(const LaneVector<Lanes>& a, const LaneVector<Lanes>& b) {
+  return {multiplySubtract(a.y, b.z, a.z * b.y), multiplySubtract(a.z, b.x, a.x * b.z),
+          multiplySubtract(a.x, b.y, a.y * b.x)};
+}
+
 template <typename Lanes>
 LaneVector<Lanes> minus(const LaneVector<Lanes>& a, const LaneVector<Lanes>& b) {
   return {a.x - b.x, a.y - b.y, a.z - b.z};

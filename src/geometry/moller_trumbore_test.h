@@ -13,6 +13,8 @@
 #include "geometry/ray_packet.h"
 #include "geometry/simd_lanes.h"
 
+#include <cmath>
+
 namespace kdtrace {
 namespace moller_trumbore {
 
@@ -33,13 +35,13 @@ template <typename Lanes>
 [[gnu::always_inline]] inline auto intersect(const RayLanes<Lanes>& ray, const LaneVector<Lanes>& a,
                                              const LaneVector<Lanes>& e1, const LaneVector<Lanes>& e2, Lanes t_max,
                                              Lanes& t, Lanes& u, Lanes& v) {
-  const LaneVector<Lanes> p = cross(ray.direction, e2);
-  const Lanes inverse_determinant = Lanes::broadcast(1) / dot(e1, p);
+  const LaneVector<Lanes> p = fusedCross(ray.direction, e2);
+  const Lanes inverse_determinant = Lanes::broadcast(1) / fusedDot(e1, p);
   const LaneVector<Lanes> s = minus(ray.origin, a);
-  const LaneVector<Lanes> q = cross(s, e1);
-  u = dot(s, p) * inverse_determinant;
-  v = dot(ray.direction, q) * inverse_determinant;
-  t = dot(e2, q) * inverse_determinant;
+  const LaneVector<Lanes> q = fusedCross(s, e1);
+  u = fusedDot(s, p) * inverse_determinant;
+  v = fusedDot(ray.direction, q) * inverse_determinant;
+  t = fusedDot(e2, q) * inverse_determinant;
   const Lanes zero = Lanes::zero();
   return greaterEqual(u, zero) & greaterEqual(v, zero) & lessEqual(u + v, Lanes::broadcast(1)) &
          greaterEqual(t, zero) & lessEqual(t, t_max);
@@ -59,6 +61,14 @@ struct Lanes1 {
   friend Lanes1 operator-(Lanes1 a, Lanes1 b) { return {a.v - b.v}; }
   friend Lanes1 operator*(Lanes1 a, Lanes1 b) { return {a.v * b.v}; }
   friend Lanes1 operator/(Lanes1 a, Lanes1 b) { return {a.v / b.v}; }
+  // Fused exactly where Lanes4's and Lanes8's are (simd_lanes.h).
+#if defined(__FMA__)
+  friend Lanes1 multiplyAdd(Lanes1 a, Lanes1 b, Lanes1 c) { return {std::fma(a.v, b.v, c.v)}; }
+  friend Lanes1 multiplySubtract(Lanes1 a, Lanes1 b, Lanes1 c) { return {std::fma(a.v, b.v, -c.v)}; }
+#else
+  friend Lanes1 multiplyAdd(Lanes1 a, Lanes1 b, Lanes1 c) { return a * b + c; }
+  friend Lanes1 multiplySubtract(Lanes1 a, Lanes1 b, Lanes1 c) { return a * b - c; }
+#endif
 };
 
 // Lanes1's comparisons: a bool as a mask.

@@ -5,6 +5,12 @@
 // once for either width. Comparisons give masks (all bits set in a lane
 // where they hold) and keep IEEE semantics: ordered ones are false for
 // NaN, notLess is true for it, as `!(a < b)` is in scalar code.
+//
+// multiplyAdd(a, b, c) is a * b + c and multiplySubtract(a, b, c) a * b - c,
+// rounded once where the processor fuses them (FMA) and twice where it
+// cannot: each build rounds them alike in every width (Lanes1 included,
+// moller_trumbore_test.h), so that paths of different widths still agree
+// to the bit. The compiler contracts nothing by itself (-ffp-contract=off).
 
 #include <immintrin.h>
 
@@ -41,6 +47,13 @@ struct Lanes4 {
   friend Lanes4 notLess(Lanes4 a, Lanes4 b) { return {_mm_cmpnlt_ps(a.v, b.v)}; }
   // a where the mask is set, else b.
   friend Lanes4 select(Lanes4 mask, Lanes4 a, Lanes4 b) { return {_mm_blendv_ps(b.v, a.v, mask.v)}; }
+#if defined(__FMA__)
+  friend Lanes4 multiplyAdd(Lanes4 a, Lanes4 b, Lanes4 c) { return {_mm_fmadd_ps(a.v, b.v, c.v)}; }
+  friend Lanes4 multiplySubtract(Lanes4 a, Lanes4 b, Lanes4 c) { return {_mm_fmsub_ps(a.v, b.v, c.v)}; }
+#else
+  friend Lanes4 multiplyAdd(Lanes4 a, Lanes4 b, Lanes4 c) { return a * b + c; }
+  friend Lanes4 multiplySubtract(Lanes4 a, Lanes4 b, Lanes4 c) { return a * b - c; }
+#endif
 };
 
 struct Lanes8 {
@@ -79,6 +92,13 @@ struct Lanes8 {
   friend Lanes8 greaterEqual(Lanes8 a, Lanes8 b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_GE_OQ)}; }
   friend Lanes8 notLess(Lanes8 a, Lanes8 b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_NLT_UQ)}; }
   friend Lanes8 select(Lanes8 mask, Lanes8 a, Lanes8 b) { return {_mm256_blendv_ps(b.v, a.v, mask.v)}; }
+#if defined(__FMA__)
+  friend Lanes8 multiplyAdd(Lanes8 a, Lanes8 b, Lanes8 c) { return {_mm256_fmadd_ps(a.v, b.v, c.v)}; }
+  friend Lanes8 multiplySubtract(Lanes8 a, Lanes8 b, Lanes8 c) { return {_mm256_fmsub_ps(a.v, b.v, c.v)}; }
+#else
+  friend Lanes8 multiplyAdd(Lanes8 a, Lanes8 b, Lanes8 c) { return a * b + c; }
+  friend Lanes8 multiplySubtract(Lanes8 a, Lanes8 b, Lanes8 c) { return a * b - c; }
+#endif
 };
 
 }  // namespace kdtrace
