@@ -1,6 +1,7 @@
 // The packets' lanes as the tracer builds them: rays transposed into lanes,
-// and masks from bits.
+// masks from bits, and multiply-adds rounded alike in every width.
 
+#include "geometry/moller_trumbore_test.h"
 #include "geometry/ray_packet.h"
 
 #include <gtest/gtest.h>
@@ -70,6 +71,26 @@ void expectMasksFromBits() {
 TEST(RayPacket, MasksFromBitsSetExactlyTheirLanes) {
   expectMasksFromBits<Lanes4>();
   expectMasksFromBits<Lanes8>();
+}
+
+// (1 + 2^-12)^2 - (1 + 2^-11) is 2^-24 exactly: rounded once (fused) it
+// stays, rounded twice the product's rounding (to 1 + 2^-11) takes it to
+// 0. Every width gives the same, so that the Möller-Trumbore test's paths
+// agree to the bit; fused exactly where the processor has FMA.
+TEST(Lanes, MultiplyAddRoundsAlikeInEveryWidth) {
+  const float a = 1 + 0x1p-12f, c = 1 + 0x1p-11f;
+  const float expected =
+#if defined(__FMA__)
+      0x1p-24f;
+#else
+      0.0f;
+#endif
+  EXPECT_EQ(multiplyAdd(Lanes1{a}, Lanes1{a}, Lanes1{-c}).v, expected);
+  EXPECT_EQ(multiplySubtract(Lanes1{a}, Lanes1{a}, Lanes1{c}).v, expected);
+  for (float lane : lanesOf(multiplyAdd(Lanes4::broadcast(a), Lanes4::broadcast(a), Lanes4::broadcast(-c))))
+    EXPECT_EQ(lane, expected);
+  for (float lane : lanesOf(multiplySubtract(Lanes8::broadcast(a), Lanes8::broadcast(a), Lanes8::broadcast(c))))
+    EXPECT_EQ(lane, expected);
 }
 
 }  // namespace
