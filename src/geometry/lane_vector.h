@@ -4,6 +4,7 @@
 // any width. The operations keep Vec3's order of operations, so that each
 // lane computes what the scalar code computes, bit for bit.
 
+#include "geometry/simd_lanes.h"
 #include "geometry/vec3.h"
 
 namespace kdtrace {

@@ -61,13 +61,11 @@ struct Lanes1 {
   friend Lanes1 operator-(Lanes1 a, Lanes1 b) { return {a.v - b.v}; }
   friend Lanes1 operator*(Lanes1 a, Lanes1 b) { return {a.v * b.v}; }
   friend Lanes1 operator/(Lanes1 a, Lanes1 b) { return {a.v / b.v}; }
-  // Fused exactly where Lanes4's and Lanes8's are (simd_lanes.h).
+  // Fused exactly where Lanes4's and Lanes8's are (simd_lanes.h, which
+  // also has the unfused forms).
 #if defined(__FMA__)
   friend Lanes1 multiplyAdd(Lanes1 a, Lanes1 b, Lanes1 c) { return {std::fma(a.v, b.v, c.v)}; }
   friend Lanes1 multiplySubtract(Lanes1 a, Lanes1 b, Lanes1 c) { return {std::fma(a.v, b.v, -c.v)}; }
-#else
-  friend Lanes1 multiplyAdd(Lanes1 a, Lanes1 b, Lanes1 c) { return a * b + c; }
-  friend Lanes1 multiplySubtract(Lanes1 a, Lanes1 b, Lanes1 c) { return a * b - c; }
 #endif
 };
 

@@ -7,10 +7,11 @@
 // NaN, notLess is true for it, as `!(a < b)` is in scalar code.
 //
 // multiplyAdd(a, b, c) is a * b + c and multiplySubtract(a, b, c) a * b - c,
-// rounded once where the processor fuses them (FMA) and twice where it
-// cannot: each build rounds them alike in every width (Lanes1 included,
-// moller_trumbore_test.h), so that paths of different widths still agree
-// to the bit. The compiler contracts nothing by itself (-ffp-contract=off).
+// rounded once where the processor fuses them (FMA: each type's own) and
+// twice where it cannot (one template for every type, below): each build
+// rounds them alike in every width (Lanes1 included, moller_trumbore_test.h),
+// so that paths of different widths still agree to the bit. The compiler
+// contracts nothing by itself (-ffp-contract=off).
 
 #include <immintrin.h>
 
@@ -50,9 +51,6 @@ struct Lanes4 {
 #if defined(__FMA__)
   friend Lanes4 multiplyAdd(Lanes4 a, Lanes4 b, Lanes4 c) { return {_mm_fmadd_ps(a.v, b.v, c.v)}; }
   friend Lanes4 multiplySubtract(Lanes4 a, Lanes4 b, Lanes4 c) { return {_mm_fmsub_ps(a.v, b.v, c.v)}; }
-#else
-  friend Lanes4 multiplyAdd(Lanes4 a, Lanes4 b, Lanes4 c) { return a * b + c; }
-  friend Lanes4 multiplySubtract(Lanes4 a, Lanes4 b, Lanes4 c) { return a * b - c; }
 #endif
 };
 
@@ -95,10 +93,19 @@ struct Lanes8 {
 #if defined(__FMA__)
   friend Lanes8 multiplyAdd(Lanes8 a, Lanes8 b, Lanes8 c) { return {_mm256_fmadd_ps(a.v, b.v, c.v)}; }
   friend Lanes8 multiplySubtract(Lanes8 a, Lanes8 b, Lanes8 c) { return {_mm256_fmsub_ps(a.v, b.v, c.v)}; }
-#else
-  friend Lanes8 multiplyAdd(Lanes8 a, Lanes8 b, Lanes8 c) { return a * b + c; }
-  friend Lanes8 multiplySubtract(Lanes8 a, Lanes8 b, Lanes8 c) { return a * b - c; }
 #endif
 };
+
+#if !defined(__FMA__)
+// Without FMA, for every lane type alike: a product rounded, then a sum.
+template <typename Lanes>
+Lanes multiplyAdd(Lanes a, Lanes b, Lanes c) {
+  return a * b + c;
+}
+template <typename Lanes>
+Lanes multiplySubtract(Lanes a, Lanes b, Lanes c) {
+  return a * b - c;
+}
+#endif
 
 }  // namespace kdtrace
