@@ -364,12 +364,15 @@ private:
       context.counter.boxBlock();
       Lanes8 t;
       met |= static_cast<std::uint32_t>(blocks[b].intersect(ray, t_max, t)) << (kWidth * b);
-      t.store(t_enter + kWidth * b);
+      if (!AnyHit) t.store(t_enter + kWidth * b);
     }
     if (cluster.leaves < 32) met &= (1u << cluster.leaves) - 1;
     while (met != 0) {
-      const std::uint32_t k = firstEntered(met, t_enter);
-      if (t_enter[k] > search.t_max * kClusterSlack) return false;
+      // An any-hit query takes the leaves in their order: it ends at any
+      // hit, and its t_max never shrinks, so that neither the order nor the
+      // check of each entry could spare it a leaf.
+      const std::uint32_t k = AnyHit ? static_cast<std::uint32_t>(__builtin_ctz(met)) : firstEntered(met, t_enter);
+      if (!AnyHit && t_enter[k] > search.t_max * kClusterSlack) return false;
       met &= ~(1u << k);
       context.counter.leaf();
       if (testLeaf<Test, AnyHit>(blocks[k / kWidth].runs[k % kWidth], search, nearest, context)) return true;
