@@ -13,8 +13,6 @@
 #include "geometry/ray_packet.h"
 #include "geometry/simd_lanes.h"
 
-#include <cmath>
-
 namespace kdtrace {
 namespace moller_trumbore {
 
@@ -48,35 +46,6 @@ template <typename Lanes>
 }
 
 }  // namespace moller_trumbore
-
-// One float as a lane type, so that the single-triangle test runs the same
-// template as the blocks' and the packets'.
-struct Lanes1 {
-  float v;
-
-  static Lanes1 broadcast(float x) { return {x}; }
-  static Lanes1 zero() { return {0}; }
-
-  friend Lanes1 operator+(Lanes1 a, Lanes1 b) { return {a.v + b.v}; }
-  friend Lanes1 operator-(Lanes1 a, Lanes1 b) { return {a.v - b.v}; }
-  friend Lanes1 operator*(Lanes1 a, Lanes1 b) { return {a.v * b.v}; }
-  friend Lanes1 operator/(Lanes1 a, Lanes1 b) { return {a.v / b.v}; }
-  // Fused exactly where Lanes4's and Lanes8's are (simd_lanes.h, which
-  // also has the unfused forms).
-#if defined(__FMA__)
-  friend Lanes1 multiplyAdd(Lanes1 a, Lanes1 b, Lanes1 c) { return {std::fma(a.v, b.v, c.v)}; }
-  friend Lanes1 multiplySubtract(Lanes1 a, Lanes1 b, Lanes1 c) { return {std::fma(a.v, b.v, -c.v)}; }
-#endif
-};
-
-// Lanes1's comparisons: a bool as a mask.
-struct Mask1 {
-  bool value;
-  explicit operator bool() const { return value; }
-  friend Mask1 operator&(Mask1 a, Mask1 b) { return {a.value && b.value}; }
-};
-inline Mask1 greaterEqual(Lanes1 a, Lanes1 b) { return {a.v >= b.v}; }
-inline Mask1 lessEqual(Lanes1 a, Lanes1 b) { return {a.v <= b.v}; }
 
 // The test in the engine's Test interface (triangle_tests.h): the edges
 // from the corners, u and v turned into the weights of a and b.

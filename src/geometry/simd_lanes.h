@@ -2,18 +2,21 @@
 // Four (SSE) or eight (AVX) floats processed together, one per ray of a
 // packet, with the few operations the packet code needs. Both types have
 // the same interface, so that the packet test and traversal are written
-// once for either width. Comparisons give masks (all bits set in a lane
+// once for either width; Lanes1, one float with the arithmetic and two
+// comparisons, lets a single ray's test run the same template. Comparisons give masks (all bits set in a lane
 // where they hold) and keep IEEE semantics: ordered ones are false for
 // NaN, notLess is true for it, as `!(a < b)` is in scalar code.
 //
 // multiplyAdd(a, b, c) is a * b + c and multiplySubtract(a, b, c) a * b - c,
 // rounded once where the processor fuses them (FMA: each type's own) and
 // twice where it cannot (one template for every type, below): each build
-// rounds them alike in every width (Lanes1 included, moller_trumbore_test.h),
-// so that paths of different widths still agree to the bit. The compiler
+// rounds them alike in every width (Lanes1, one float, included), so that
+// paths of different widths still agree to the bit. The compiler
 // contracts nothing by itself (-ffp-contract=off).
 
 #include <immintrin.h>
+
+#include <cmath>
 
 namespace kdtrace {
 
@@ -95,6 +98,35 @@ struct Lanes8 {
   friend Lanes8 multiplySubtract(Lanes8 a, Lanes8 b, Lanes8 c) { return {_mm256_fmsub_ps(a.v, b.v, c.v)}; }
 #endif
 };
+
+// One float as a lane type, so that the single-triangle test runs the same
+// template as the blocks' and the packets'.
+struct Lanes1 {
+  float v;
+
+  static Lanes1 broadcast(float x) { return {x}; }
+  static Lanes1 zero() { return {0}; }
+
+  friend Lanes1 operator+(Lanes1 a, Lanes1 b) { return {a.v + b.v}; }
+  friend Lanes1 operator-(Lanes1 a, Lanes1 b) { return {a.v - b.v}; }
+  friend Lanes1 operator*(Lanes1 a, Lanes1 b) { return {a.v * b.v}; }
+  friend Lanes1 operator/(Lanes1 a, Lanes1 b) { return {a.v / b.v}; }
+  // Fused exactly where Lanes4's and Lanes8's are (the unfused forms
+  // below).
+#if defined(__FMA__)
+  friend Lanes1 multiplyAdd(Lanes1 a, Lanes1 b, Lanes1 c) { return {std::fma(a.v, b.v, c.v)}; }
+  friend Lanes1 multiplySubtract(Lanes1 a, Lanes1 b, Lanes1 c) { return {std::fma(a.v, b.v, -c.v)}; }
+#endif
+};
+
+// Lanes1's comparisons: a bool as a mask.
+struct Mask1 {
+  bool value;
+  explicit operator bool() const { return value; }
+  friend Mask1 operator&(Mask1 a, Mask1 b) { return {a.value && b.value}; }
+};
+inline Mask1 greaterEqual(Lanes1 a, Lanes1 b) { return {a.v >= b.v}; }
+inline Mask1 lessEqual(Lanes1 a, Lanes1 b) { return {a.v <= b.v}; }
 
 #if !defined(__FMA__)
 // Without FMA, for every lane type alike: a product rounded, then a sum.
