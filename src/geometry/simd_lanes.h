@@ -3,9 +3,10 @@
 // packet, with the few operations the packet code needs. Both types have
 // the same interface, so that the packet test and traversal are written
 // once for either width; Lanes1, one float with the arithmetic and two
-// comparisons, lets a single ray's test run the same template. Comparisons give masks (all bits set in a lane
-// where they hold) and keep IEEE semantics: ordered ones are false for
-// NaN, notLess is true for it, as `!(a < b)` is in scalar code.
+// comparisons, lets a single ray's test run the same template.
+// Comparisons give masks (all bits set in a lane where they hold) and keep
+// IEEE semantics: ordered ones are false for NaN, notLess is true for it,
+// as `!(a < b)` is in scalar code.
 //
 // multiplyAdd(a, b, c) is a * b + c and multiplySubtract(a, b, c) a * b - c,
 // rounded once where the processor fuses them (FMA: each type's own) and
