@@ -1,8 +1,8 @@
 // The packets' lanes as the tracer builds them: rays transposed into lanes,
 // masks from bits, and multiply-adds rounded alike in every width.
 
-#include "geometry/moller_trumbore_test.h"
 #include "geometry/ray_packet.h"
+#include "geometry/simd_lanes.h"
 
 #include <gtest/gtest.h>
 

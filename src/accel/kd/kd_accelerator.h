@@ -349,9 +349,8 @@ private:
   // A leaf cluster: its leaves whose boxes the ray meets, nearest first
   // (an any-hit query's in their order, below), until the next begins
   // beyond the nearest hit so far (a hit found in one leaf can lie beyond a
-  // later one's entry, so each is checked). Each
-  // block of eight boxes tested counts as a step. True when an any-hit
-  // query is answered.
+  // later one's entry, so each is checked). Each block of eight boxes
+  // tested counts as a step. True when an any-hit query is answered.
   template <typename Test, bool AnyHit, bool Counting>
   bool visitCluster(LeafClusterRun cluster, const AxisRay& axis_ray, Search<Test>& search, Hit& nearest,
                     QueryContext<Counting>& context) const {
