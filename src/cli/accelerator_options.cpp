@@ -52,8 +52,12 @@ void addAcceleratorOptions(CLI::App& command, AcceleratorArguments& a) {
                      "tests), not by their splits; ordered traversal of cells only (0: none, classic's and fast's)")
       ->check(CLI::Range(0, 32));
   command.add_option("--packet-clusters", a.packet_clusters,
-                     "packets of at most this many rays (4 or 8) search the leaf clusters ray by ray, walking only "
-                     "the tree above them (0: none; quickest: 4 from 2^16 triangles, 8 from 2^20)")
+                     "nearest-hit packets of at most this many rays (4 or 8) search the leaf clusters ray by ray, "
+                     "walking only the tree above them (0: none; quickest: 4 from 2^18 triangles, 8 from 2^20)")
+      ->check(CLI::IsMember({0, 4, 8}));
+  command.add_option("--occlusion-packet-clusters", a.occlusion_packet_clusters,
+                     "the same for any-hit packets, the shadow rays' (0: none; quickest: 4 from 2^16 triangles, 8 "
+                     "from 2^20)")
       ->check(CLI::IsMember({0, 4, 8}));
   command.add_option("--ropes", a.ropes,
                      "1: ropes between the cells above the leaf clusters; a single ray starting inside the scene (a "
@@ -96,6 +100,9 @@ AcceleratorChoice finishChoice(const AcceleratorArguments& a, std::size_t triang
   // clusters; asked for without them, the build refuses them.
   if (a.packet_clusters >= 0) kd.packet_cluster_width = static_cast<unsigned>(a.packet_clusters);
   else if (kd.leaf_cluster_size == 0) kd.packet_cluster_width = 0;
+  if (a.occlusion_packet_clusters >= 0)
+    kd.occlusion_packet_cluster_width = static_cast<unsigned>(a.occlusion_packet_clusters);
+  else if (kd.leaf_cluster_size == 0) kd.occlusion_packet_cluster_width = 0;
   if (a.ropes >= 0) kd.cluster_ropes = a.ropes == 1;
   else if (kd.leaf_cluster_size == 0) kd.cluster_ropes = false;
   if (a.diagonal_slabs >= 0) kd.diagonal_slabs = a.diagonal_slabs == 1;

@@ -19,6 +19,7 @@ struct AcceleratorArguments {
   int binned_above = -1;      // -1: the preset's
   int leaf_cluster_size = -1; // -1: the preset's
   int packet_clusters = -1;   // -1: the preset's
+  int occlusion_packet_clusters = -1;  // -1: the preset's
   int ropes = -1;             // -1: the preset's
   int diagonal_slabs = -1;    // -1: the preset's
 };

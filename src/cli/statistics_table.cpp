@@ -44,6 +44,7 @@ nlohmann::ordered_json configuration(const AcceleratorChoice& choice) {
   c["binned_above"] = kd.binned_above;
   c["leaf_cluster_size"] = kd.leaf_cluster_size;
   c["packet_cluster_width"] = kd.packet_cluster_width;
+  c["occlusion_packet_cluster_width"] = kd.occlusion_packet_cluster_width;
   c["cluster_ropes"] = kd.cluster_ropes;
   c["diagonal_slabs"] = kd.diagonal_slabs;
   c["build_threads"] = kd.build_threads;

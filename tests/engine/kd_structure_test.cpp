@@ -334,7 +334,8 @@ TEST(KdStructure, LeafClustersStandForSmallSubtrees) {
       const KdTree tree = buildKdTree(scene.soup, options);
       options.leaf_cluster_size = 0;
       options.cluster_ropes = false;  // ropes join the cells above clusters
-      options.packet_cluster_width = 0;  // packets search clusters only where there are some
+      // Packets search clusters only where there are some.
+      options.packet_cluster_width = options.occlusion_packet_cluster_width = 0;
       const KdTree plain = buildKdTree(scene.soup, options);
       expectSameTree(tree, plain);
       EXPECT_TRUE(plain.cluster_nodes.empty() && plain.cluster_blocks.empty());

@@ -129,7 +129,11 @@ TEST_F(KdtraceCommand, BadInputFailsWithOneLineAndNoImage) {
                                 "render --repeat -1", "render --accel classic --leaf-clusters 8",
                                 "render --leaf-clusters 33",
                                 "render --accel quickest --leaf-clusters 0 --packet-clusters 8",
-                                "render --packet-clusters 2", "render --accel quickest --leaf-clusters 0 --ropes 1",
+                                "render --packet-clusters 2",
+                                "render --accel quickest --leaf-clusters 0 --packet-clusters 0 "
+                                "--occlusion-packet-clusters 4",
+                                "render --occlusion-packet-clusters 2",
+                                "render --accel quickest --leaf-clusters 0 --ropes 1",
                                 "render --ropes 2", "frobnicate"}) {
     CommandResult result = run(arguments);
     EXPECT_NE(result.exit_code, 0) << arguments;
@@ -232,19 +236,29 @@ TEST_F(KdtraceCommand, RendersWithTheQuickestTree) {
   ASSERT_EQ(large.exit_code, 0) << large.err;
   EXPECT_GE(json("l.json")["triangles"].get<std::size_t>(), kQuickestLargeScene);
   EXPECT_FLOAT_EQ(json("l.json")["accelerator"]["intersection_cost"].get<float>(), 0.5f);
-  // Packets of four search the clusters ray by ray from 2^16 triangles on,
-  // of eight from 2^20, where the preset has clusters.
+  // Any-hit packets of four search the clusters ray by ray from 2^16
+  // triangles on, nearest-hit ones from 2^18, all packets of eight from
+  // 2^20, where the preset has clusters.
   EXPECT_EQ(a["packet_cluster_width"], 0);
+  EXPECT_EQ(a["occlusion_packet_cluster_width"], 0);
   EXPECT_EQ(json("l.json")["accelerator"]["packet_cluster_width"], 4);
-  EXPECT_EQ(quickestOptions(kQuickestClusterPackets4 - 1).packet_cluster_width, 0u);
-  EXPECT_EQ(quickestOptions(kQuickestClusterPackets4).packet_cluster_width, 4u);
-  EXPECT_EQ(quickestOptions(kQuickestClusterPackets8 - 1).packet_cluster_width, 4u);
-  EXPECT_EQ(quickestOptions(kQuickestClusterPackets8).packet_cluster_width, 8u);
+  EXPECT_EQ(json("l.json")["accelerator"]["occlusion_packet_cluster_width"], 4);
+  const auto widths = [](std::size_t triangles) {
+    const KdTreeOptions options = quickestOptions(triangles);
+    return std::make_pair(options.packet_cluster_width, options.occlusion_packet_cluster_width);
+  };
+  EXPECT_EQ(widths(kQuickestClusterPackets4 - 1), std::make_pair(0u, 0u));
+  EXPECT_EQ(widths(kQuickestClusterPackets4), std::make_pair(0u, 4u));
+  EXPECT_EQ(widths(kQuickestClusterNearestPackets4 - 1), std::make_pair(0u, 4u));
+  EXPECT_EQ(widths(kQuickestClusterNearestPackets4), std::make_pair(4u, 4u));
+  EXPECT_EQ(widths(kQuickestClusterPackets8 - 1), std::make_pair(4u, 4u));
+  EXPECT_EQ(widths(kQuickestClusterPackets8), std::make_pair(8u, 8u));
   CommandResult huge = run("render --accel quickest --test moller-trumbore --tess 129 --width 16 --height 16 "
                            "--leaf-clusters 0 --stats-json h.json");
   ASSERT_EQ(huge.exit_code, 0) << huge.err;
   EXPECT_GE(json("h.json")["triangles"].get<std::size_t>(), kQuickestClusterPackets8);
   EXPECT_EQ(json("h.json")["accelerator"]["packet_cluster_width"], 0);  // no clusters to search
+  EXPECT_EQ(json("h.json")["accelerator"]["occlusion_packet_cluster_width"], 0);
 }
 
 // The course teapot's counts under the quickest preset's refinements, as
@@ -551,7 +565,7 @@ TEST_F(KdtraceCommand, HelpDocumentsEveryOption) {
                              "--leaf-size", "--max-depth", "--traversal-cost", "--intersection-cost", "--empty-bonus",
                              "--camera", "--test", "--out", "--stats-json", "--repeat", "--heatmap", "--tess",
                              "--termination-factor", "--extra-depth", "--leaf-blocks", "--binned-above",
-                             "--leaf-clusters", "--packet-clusters", "--ropes"})
+                             "--leaf-clusters", "--packet-clusters", "--occlusion-packet-clusters", "--ropes"})
     EXPECT_NE(result.out.find(option), std::string::npos) << option;
 }
 

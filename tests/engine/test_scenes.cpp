@@ -74,8 +74,9 @@ std::vector<KdTreeOptions> allKdVariants() {
     variants.push_back(options);
   }
   // Packets searching the clusters ray by ray: of eight (and four) under
-  // the bench's tree for the largest scenes, of four (not eight) with
-  // clusters of one, with ropes.
+  // the bench's tree for the largest scenes; with clusters of one and
+  // ropes, nearest-hit packets of four (not eight) and any-hit packets
+  // walking the subtrees.
   variants.push_back(quickestOptions(kQuickestClusterPackets8));
   single_leaf_clusters.packet_cluster_width = 4;
   single_leaf_clusters.cluster_ropes = true;
@@ -96,6 +97,8 @@ std::string describe(const KdTreeOptions& o) {
   if (o.binned_above > 0) name += "/binned above " + std::to_string(o.binned_above);
   if (o.leaf_cluster_size > 0) name += "/leaf clusters of " + std::to_string(o.leaf_cluster_size);
   if (o.packet_cluster_width > 0) name += "/packets of " + std::to_string(o.packet_cluster_width) + " search clusters";
+  if (o.occlusion_packet_cluster_width > 0)
+    name += "/any-hit packets of " + std::to_string(o.occlusion_packet_cluster_width) + " search clusters";
   if (o.cluster_ropes) name += "/ropes";
   if (o.diagonal_slabs) name += "/diagonal slabs";
   return name;

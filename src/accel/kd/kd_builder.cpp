@@ -22,11 +22,13 @@ void checkLeafOptions(const KdTreeOptions& options) {
     throw std::invalid_argument(
         "leaf clusters need the ordered traversal of cells with straddlers in the children "
         "(traversal=ordered, bounds=cell, straddle=both or clip)");
-  if (options.packet_cluster_width != 0 && options.packet_cluster_width != 4 && options.packet_cluster_width != 8)
-    throw std::invalid_argument("packets of 4 or 8 rays search leaf clusters ray by ray, not of " +
-                                std::to_string(options.packet_cluster_width));
-  if (options.packet_cluster_width > 0 && options.leaf_cluster_size == 0)
-    throw std::invalid_argument("packets search leaf clusters only in a tree with them (leaf clusters of 1 to 32)");
+  for (const unsigned width : {options.packet_cluster_width, options.occlusion_packet_cluster_width}) {
+    if (width != 0 && width != 4 && width != 8)
+      throw std::invalid_argument("packets of 4 or 8 rays search leaf clusters ray by ray, not of " +
+                                  std::to_string(width));
+    if (width > 0 && options.leaf_cluster_size == 0)
+      throw std::invalid_argument("packets search leaf clusters only in a tree with them (leaf clusters of 1 to 32)");
+  }
   if (options.cluster_ropes && options.leaf_cluster_size == 0)
     throw std::invalid_argument(
         "ropes join the cells above the leaf clusters: a tree with them (leaf clusters of 1 to 32)");

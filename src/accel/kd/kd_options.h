@@ -70,13 +70,17 @@ struct KdTreeOptions {
   // straddlers in the children. 0: none.
   unsigned leaf_cluster_size = 0;
 
-  // 4 or 8, with leaf clusters: packets of at most this many rays walk the
-  // single rays' nodes, the tree's upper part, and search each cluster
-  // they reach ray by ray, as single rays do, rather than walking its
-  // subtree together. On the largest scenes a packet's rays have parted by
-  // then (a narrow packet's sooner), and the tree's own nodes are more than
-  // the caches hold. 0: none.
+  // 4 or 8, with leaf clusters: nearest-hit packets of at most this many
+  // rays walk the single rays' nodes, the tree's upper part, and search
+  // each cluster they reach ray by ray, as single rays do, rather than
+  // walking its subtree together. On the largest scenes a packet's rays
+  // have parted by then (a narrow packet's sooner), and the tree's own
+  // nodes are more than the caches hold. 0: none.
   unsigned packet_cluster_width = 0;
+  // The same for any-hit packets (shadow rays). Their rays start on the
+  // surface, each in its own leaf, and part sooner than primary rays,
+  // which meet the surface together.
+  unsigned occlusion_packet_cluster_width = 0;
 
   // With leaf clusters: ropes on the single rays' nodes (cluster_ropes.h),
   // so that a single ray starting inside the scene, such as a shadow ray,
@@ -137,9 +141,11 @@ KdTreeOptions fastOptions();
 
 // Scenes of at least this many triangles are large to quickestOptions.
 constexpr std::size_t kQuickestLargeScene = std::size_t(1) << 18;
-// From this many triangles on, the quickest tree's packets of four (and
-// from the second, of eight) search its leaf clusters ray by ray.
+// From this many triangles on, the quickest tree's any-hit packets of four
+// (from the second, its nearest-hit packets of four too; from the third,
+// all its packets of eight) search its leaf clusters ray by ray.
 constexpr std::size_t kQuickestClusterPackets4 = std::size_t(1) << 16;
+constexpr std::size_t kQuickestClusterNearestPackets4 = std::size_t(1) << 18;
 constexpr std::size_t kQuickestClusterPackets8 = std::size_t(1) << 20;
 // The quickest trace measured, for a scene of this many triangles (the
 // benchmark's tree), traced with Möller-Trumbore's test, whose test the

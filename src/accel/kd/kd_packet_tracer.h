@@ -4,9 +4,10 @@
 // Möller-Trumbore's on all lanes at once (Wald's packet traversal). The rays must agree in the sign of every
 // direction component, so that one order of children suits them all; a
 // packet that disagrees, or has a zero component, drops to single rays.
-// A packet no wider than KdTreeOptions::packet_cluster_width walks only
-// the tree above its leaf clusters, and each ray searches the clusters it
-// reaches as a single ray does.
+// A packet no wider than KdTreeOptions::packet_cluster_width (any-hit
+// packets: occlusion_packet_cluster_width) walks only the tree above its
+// leaf clusters, and each ray searches the clusters it reaches as a single
+// ray does.
 //
 // Answers are exactly the single-ray ones (same triangle, same t). No
 // mailbox: a triangle met again in another leaf is tested again, which
@@ -152,7 +153,9 @@ private:
     const Lanes sign_bit = Lanes::broadcast(-0.0f);
     // Searching clusters ray by ray, packets walk the single rays' nodes
     // (only there is a leaf whose count has the cluster flag a cluster).
-    const bool search_clusters = kWidth <= static_cast<int>(tree_.options.packet_cluster_width);
+    const unsigned cluster_width =
+        AnyHit ? tree_.options.occlusion_packet_cluster_width : tree_.options.packet_cluster_width;
+    const bool search_clusters = kWidth <= static_cast<int>(cluster_width);
     const KdNode* const nodes = search_clusters ? tree_.cluster_nodes.data() : tree_.nodes.data();
     const TriangleRun* const inner_lists = tree_.inner_lists.empty() ? nullptr : tree_.inner_lists.data();
     while (true) {
