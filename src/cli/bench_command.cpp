@@ -261,6 +261,31 @@ double medianRatio(const Measurement& a, const Measurement& b, const std::vector
   return median(ratios);
 }
 
+double buildSecondsOf(const KdAccelerator& engine) { return engine.tree().build_seconds; }
+#ifdef KDTRACE_HAVE_EMBREE
+double buildSecondsOf(const EmbreeScene& embree) { return embree.buildSeconds(); }
+#endif
+
+// A structure built again and again, the systems' builds taking turns: the
+// last build, to be traced, and the seconds of each, whose median is
+// reported (this machine's speed drifts, and one build is one sample of
+// the drift). Each build runs while the one before it still holds its
+// memory (the caller makes the next before handing it over), so that each
+// builds into fresh pages as a program's first build does (Embree's 1.6 M
+// teapot builds in 0.6 s rather than 1.0 into memory just freed,
+// kdtrace's in about the same time either way).
+template <typename Structure>
+struct Builds {
+  std::unique_ptr<Structure> last;
+  std::vector<double> seconds;
+
+  void add(std::unique_ptr<Structure> next) {
+    seconds.push_back(buildSecondsOf(*next));
+    last = std::move(next);
+  }
+  double medianSeconds() const { return median(seconds); }
+};
+
 nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments& a) {
   const int size = scene.size;
   const auto [camera, lighting] = viewOf(scene);
@@ -268,52 +293,38 @@ nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments&
   std::cerr << "bench: " << scene.name << ", " << scene.mesh.triangles.size() << " triangles: building\n";
   // A tree per thread count, built with that many threads (the trees are
   // the same; the build times are not). Each system builds as many times
-  // as it traces images, the systems taking turns, and the median build is
-  // reported: this machine's speed drifts, and one build is one sample of
-  // the drift. The last build of each is traced. A build runs while the
-  // one before it still holds its memory, so that each builds into fresh
-  // pages as a program's first build does (Embree's 1.6 M teapot builds in
-  // 0.6 s rather than 1.0 into memory just freed, kdtrace's in about the
-  // same time either way). All builds with one
-  // thread count come before those with the next: Embree's task scheduler
-  // keeps the threads a device has started, so a one-thread device made
-  // after a two-thread one builds with two.
+  // as it traces images (Builds). All builds with one thread count come
+  // before those with the next: Embree's task scheduler keeps the threads a
+  // device has started, so a one-thread device made after a two-thread one
+  // builds with two.
   const std::size_t counts = a.threads.size();
-  std::vector<std::unique_ptr<KdAccelerator>> engines(counts);
-  std::vector<std::vector<double>> engine_builds(counts);
+  std::vector<Builds<KdAccelerator>> engines(counts);
 #ifdef KDTRACE_HAVE_EMBREE
-  std::vector<std::unique_ptr<EmbreeScene>> embree(counts);
-  std::vector<std::vector<double>> embree_builds(counts);
+  std::vector<Builds<EmbreeScene>> embree(counts);
 #endif
   const bool with_engine = contains(a.systems, "kdtrace");
   [[maybe_unused]] const bool with_embree = contains(a.systems, "embree");  // used only with Embree
   const KdTreeOptions engine_options = treeOptions(a, soup.size());
   for (std::size_t i = 0; i < counts; ++i) {
+    KdTreeOptions options = engine_options;
+    options.build_threads = static_cast<unsigned>(a.threads[i]);
     for (int run = 0; run < a.runs; ++run) {
-      if (with_engine) {
-        KdTreeOptions options = engine_options;
-        options.build_threads = static_cast<unsigned>(a.threads[i]);
-        engines[i] = std::make_unique<KdAccelerator>(soup, buildKdTree(soup, options));
-        engine_builds[i].push_back(engines[i]->tree().build_seconds);
-      }
+      if (with_engine) engines[i].add(std::make_unique<KdAccelerator>(soup, buildKdTree(soup, options)));
 #ifdef KDTRACE_HAVE_EMBREE
-      if (with_embree) {
-        embree[i] = std::make_unique<EmbreeScene>(scene.mesh, a.threads[i]);
-        embree_builds[i].push_back(embree[i]->buildSeconds());
-      }
+      if (with_embree) embree[i].add(std::make_unique<EmbreeScene>(scene.mesh, a.threads[i]));
 #endif
     }
   }
   std::vector<Measurement> measurements;
-  for (std::size_t i = 0; i < counts && engines[i]; ++i) {
+  for (std::size_t i = 0; i < counts && engines[i].last; ++i) {
     withEngineTest(a.test, [&](auto test) {
-      addEngineMeasurements<decltype(test)>(*engines[i], median(engine_builds[i]), camera, lighting, size,
+      addEngineMeasurements<decltype(test)>(*engines[i].last, engines[i].medianSeconds(), camera, lighting, size,
                                             a.threads[i], a.modes, measurements);
     });
   }
 #ifdef KDTRACE_HAVE_EMBREE
-  for (std::size_t i = 0; i < counts && embree[i]; ++i)
-    addEmbreeMeasurements(*embree[i], median(embree_builds[i]), camera, lighting, size, a.threads[i], a.modes,
+  for (std::size_t i = 0; i < counts && embree[i].last; ++i)
+    addEmbreeMeasurements(*embree[i].last, embree[i].medianSeconds(), camera, lighting, size, a.threads[i], a.modes,
                           measurements);
 #endif
   const CoreProbes core_probes = traceInTurns(a.runs, measurements);
@@ -323,11 +334,11 @@ nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments&
   result["image"] = std::to_string(size) + " x " + std::to_string(size);
   result["camera"] = scene.course_camera ? "course" : "auto";
   if (with_engine) {
-    result["tree_bytes_per_triangle"] = double(engines.front()->tree().bytes()) / double(soup.size());
+    result["tree_bytes_per_triangle"] = double(engines.front().last->tree().bytes()) / double(soup.size());
     result["intersection_cost"] = engine_options.intersection_cost;
   }
 #ifdef KDTRACE_HAVE_EMBREE
-  if (with_embree) result["embree_bytes_per_triangle"] = double(embree.front()->bvhBytes()) / double(soup.size());
+  if (with_embree) result["embree_bytes_per_triangle"] = double(embree.front().last->bvhBytes()) / double(soup.size());
 #endif
   result["core_probe_ns"] = core_probes;
   const std::vector<bool> quiet = quietestRuns(core_probes);
@@ -417,27 +428,21 @@ std::string coreProbeRange(const CoreProbes& probes) {
 }
 
 // The scaling study's structures over one teapot, built as a scene's bench
-// builds them: runs times, the systems taking turns, each build while the
-// one before it still holds its memory; the last build of each is traced.
+// builds them (Builds), one thread, the systems taking turns.
 struct ScalingStructures {
-  std::unique_ptr<KdAccelerator> classic, engine;
-  std::vector<double> classic_builds, engine_builds;
+  Builds<KdAccelerator> classic, engine;
 #ifdef KDTRACE_HAVE_EMBREE
-  std::unique_ptr<EmbreeScene> embree;
-  std::vector<double> embree_builds;
+  Builds<EmbreeScene> embree;
 #endif
 
   ScalingStructures(const Mesh& mesh, const TriangleSoup& soup, const BenchArguments& a) {
     KdTreeOptions engine_options = treeOptions(a, soup.size());
     engine_options.build_threads = 1;
     for (int run = 0; run < a.runs; ++run) {
-      classic = std::make_unique<KdAccelerator>(soup, buildKdTree(soup, classicOptions()));
-      classic_builds.push_back(classic->tree().build_seconds);
-      engine = std::make_unique<KdAccelerator>(soup, buildKdTree(soup, engine_options));
-      engine_builds.push_back(engine->tree().build_seconds);
+      classic.add(std::make_unique<KdAccelerator>(soup, buildKdTree(soup, classicOptions())));
+      engine.add(std::make_unique<KdAccelerator>(soup, buildKdTree(soup, engine_options)));
 #ifdef KDTRACE_HAVE_EMBREE
-      embree = std::make_unique<EmbreeScene>(mesh, 1);
-      embree_builds.push_back(embree->buildSeconds());
+      embree.add(std::make_unique<EmbreeScene>(mesh, 1));
 #endif
     }
   }
@@ -475,15 +480,16 @@ void scalingStudy(const BenchArguments& a) {
     const CoreProbes brute_probes = traceInTurns(1, brute);
     const ScalingStructures built(mesh, soup, a);
     withEngineTest(a.test, [&](auto test) {
-      addEngineMeasurements<decltype(test)>(*built.engine, median(built.engine_builds), camera, lighting, 256, 1,
-                                            single, measurements);
+      addEngineMeasurements<decltype(test)>(*built.engine.last, built.engine.medianSeconds(), camera, lighting, 256,
+                                            1, single, measurements);
     });
 #ifdef KDTRACE_HAVE_EMBREE
-    addEmbreeMeasurements(*built.embree, median(built.embree_builds), camera, lighting, 256, 1, single, measurements);
+    addEmbreeMeasurements(*built.embree.last, built.embree.medianSeconds(), camera, lighting, 256, 1, single,
+                          measurements);
 #endif
     const CoreProbes probes = traceInTurns(a.runs, measurements);
-    addEngineMeasurements<OptimizedTest>(*built.classic, median(built.classic_builds), camera, lighting, 256, 1, single,
-                                         classic, "classic");
+    addEngineMeasurements<OptimizedTest>(*built.classic.last, built.classic.medianSeconds(), camera, lighting, 256, 1,
+                                         single, classic, "classic");
     const CoreProbes classic_probes = traceInTurns(a.runs, classic);
     const auto write_rows = [&](const std::vector<Measurement>& group, const CoreProbes& group_probes) {
       for (const Measurement& m : group)
