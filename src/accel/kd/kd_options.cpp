@@ -53,7 +53,11 @@ KdTreeOptions fastOptions() {
 // packets of four gain from fewer triangles on: 0.95 on a 200k teapot
 // (automatic camera), 0.95 to 0.96 on the 100k teapot with the course's
 // camera (1.00 with the automatic one), but 1.05 on a 50k teapot and 1.11
-// on a 25k one; packets of eight 1.00 on the 100k teapot.
+// on a 25k one; packets of eight 1.00 on the 100k teapot. Of the 100k
+// teapot's packets of four, the shadow packets gain, the primary ones
+// lose: with the primary packets walking the clusters' subtrees below
+// 2^18 triangles, its packets of four took 0.988 of the time (200k and
+// 409k teapots: no difference measured).
 KdTreeOptions quickestOptions(std::size_t triangles) {
   KdTreeOptions options = fastOptions();
   options.termination_factor = 1;
