@@ -41,23 +41,25 @@ STEPS = [
 # gains from tests made for SIMD: fast without its refinement beyond the
 # greedy SAH and with a larger empty bonus, then with Möller-Trumbore's
 # test, then with leaves as blocks of four and eight triangles tested at
-# once, then with the SAH costing a block's test as one traversal step,
-# then with the upper levels binned for a quicker build, then with leaf
-# clusters: the last is the benchmark's tree (quickest).
+# once, then with the SAH costing a block's test as two traversal steps
+# (the quickest preset's cost on small scenes such as this one), then with
+# the upper levels binned for a quicker build, then with leaf clusters,
+# the ropes between the cells above them and the face diagonals' slabs:
+# the last is the benchmark's tree (quickest).
 QUICKEST = ["--accel", "fast", "--termination-factor", "1", "--extra-depth", "0", "--empty-bonus", "0.3"]
+BLOCKS = QUICKEST + ["--test", "moller-trumbore", "--leaf-blocks", "8"]
+COSTED = BLOCKS + ["--intersection-cost", "2"]
+CLUSTERS = COSTED + ["--binned-above", "1024", "--leaf-clusters", "32"]
 TRADE_OFFS = [
     ("greedy: fast, termination factor 1, no extra depth, empty bonus 0.3", QUICKEST),
     ("+ Möller-Trumbore test", QUICKEST + ["--test", "moller-trumbore"]),
     ("+ leaf blocks of 4 (SSE)", QUICKEST + ["--test", "moller-trumbore", "--leaf-blocks", "4"]),
-    ("+ leaf blocks of 8 (AVX)", QUICKEST + ["--test", "moller-trumbore", "--leaf-blocks", "8"]),
-    ("+ a block's test costed as one step",
-     QUICKEST + ["--test", "moller-trumbore", "--leaf-blocks", "8", "--intersection-cost", "1"]),
-    ("+ nodes of 1024 triangles or more binned",
-     QUICKEST + ["--test", "moller-trumbore", "--leaf-blocks", "8", "--intersection-cost", "1",
-                 "--binned-above", "1024"]),
-    ("+ leaf clusters of 32: quickest (bench)",
-     QUICKEST + ["--test", "moller-trumbore", "--leaf-blocks", "8", "--intersection-cost", "1",
-                 "--binned-above", "1024", "--leaf-clusters", "32"]),
+    ("+ leaf blocks of 8 (AVX)", BLOCKS),
+    ("+ a block's test costed as two steps", COSTED),
+    ("+ nodes of 1024 triangles or more binned", COSTED + ["--binned-above", "1024"]),
+    ("+ leaf clusters of 32", CLUSTERS),
+    ("+ ropes between the cells above them", CLUSTERS + ["--ropes", "1"]),
+    ("+ face diagonals' slabs: quickest (bench)", CLUSTERS + ["--ropes", "1", "--diagonal-slabs", "1"]),
 ]
 
 

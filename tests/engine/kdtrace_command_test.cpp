@@ -198,15 +198,16 @@ TEST_F(KdtraceCommand, BenchReportsEverySystemsFigures) {
   EXPECT_NE(result.out.find("teapot: 6320 triangles"), std::string::npos) << result.out;
   // By default the quickest tree: fast without its refinement beyond the
   // greedy SAH, with a larger empty bonus and leaf blocks of eight, a
-  // block's test costed as a step, tested by Möller-Trumbore.
+  // block's test costed as two steps on the small teapot, tested by
+  // Möller-Trumbore.
   EXPECT_EQ(bench["accelerator"]["name"], "quickest");
   EXPECT_FLOAT_EQ(bench["accelerator"]["termination_factor"].get<float>(), 1.0f);
   EXPECT_EQ(bench["accelerator"]["extra_depth"], 0);
   EXPECT_FLOAT_EQ(bench["accelerator"]["empty_bonus"].get<float>(), 0.3f);
   EXPECT_EQ(bench["accelerator"]["leaf_block_width"], 8);
   EXPECT_EQ(bench["accelerator"]["binned_above"], 1024);
-  EXPECT_FLOAT_EQ(bench["accelerator"]["intersection_cost"].get<float>(), 1.0f);
-  EXPECT_FLOAT_EQ(scene["intersection_cost"].get<float>(), 1.0f);
+  EXPECT_FLOAT_EQ(bench["accelerator"]["intersection_cost"].get<float>(), 2.0f);
+  EXPECT_FLOAT_EQ(scene["intersection_cost"].get<float>(), 2.0f);
   EXPECT_EQ(bench["test"], "moller-trumbore");
   // The processor named with its family, model and vector instructions
   // (a virtual machine's name may not tell its generation).
@@ -229,8 +230,12 @@ TEST_F(KdtraceCommand, RendersWithTheQuickestTree) {
   EXPECT_EQ(a["leaf_block_width"], 8);
   EXPECT_EQ(a["binned_above"], 1024);
   EXPECT_EQ(a["leaf_cluster_size"], 32);
-  EXPECT_FLOAT_EQ(a["intersection_cost"].get<float>(), 1.0f);
+  EXPECT_FLOAT_EQ(a["intersection_cost"].get<float>(), 2.0f);
   EXPECT_EQ(json("s.json")["hits"], 17367);
+  EXPECT_FLOAT_EQ(quickestOptions(kQuickestSmallScene - 1).intersection_cost, 2.0f);
+  EXPECT_FLOAT_EQ(quickestOptions(kQuickestSmallScene).intersection_cost, 1.0f);
+  EXPECT_FLOAT_EQ(quickestOptions(kQuickestLargeScene - 1).intersection_cost, 1.0f);
+  EXPECT_FLOAT_EQ(quickestOptions(kQuickestLargeScene).intersection_cost, 0.5f);
   CommandResult large = run("render --accel quickest --test moller-trumbore --tess 70 --width 32 --height 32 "
                             "--stats-json l.json");
   ASSERT_EQ(large.exit_code, 0) << large.err;
@@ -272,11 +277,11 @@ struct CourseTeapotCounts {
   long steps_with_slabs, tests_with_slabs;
 };
 #if defined(__FMA__)
-constexpr CourseTeapotCounts kCourseTeapot{803811, 1188157, 51151, 514495, 1185959, 50952,
-                                           201616, 441401, 381905, 1174402};
+constexpr CourseTeapotCounts kCourseTeapot{882086, 770665, 50560, 589689, 769198, 50413,
+                                           189046, 502108, 431764, 762993};
 #else
-constexpr CourseTeapotCounts kCourseTeapot{803817, 1188273, 51154, 514501, 1186075, 50955,
-                                           201618, 441407, 381911, 1174518};
+constexpr CourseTeapotCounts kCourseTeapot{882105, 770721, 50563, 589693, 769254, 50416,
+                                           189044, 502111, 431767, 763049};
 #endif
 
 // Leaf clusters take single rays through the course's teapot in a third

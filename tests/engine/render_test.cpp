@@ -40,12 +40,16 @@ std::vector<AcceleratorChoice> ladder() {
   add("+ leaf blocks of 4", quickest);
   quickest.leaf_block_width = 8;
   add("+ leaf blocks of 8", quickest);
-  quickest.intersection_cost = 1;
-  add("+ a block's test as one step", quickest);
+  quickest.intersection_cost = 2;
+  add("+ a block's test as two steps", quickest);
   quickest.binned_above = 1024;
   add("+ upper levels binned", quickest);
   quickest.leaf_cluster_size = 32;
-  add("+ leaf clusters (the bench's tree)", quickest);
+  add("+ leaf clusters", quickest);
+  quickest.cluster_ropes = true;
+  add("+ ropes", quickest);
+  quickest.diagonal_slabs = true;
+  add("+ diagonal slabs (the bench's tree)", quickest);
   return choices;
 }
 

@@ -42,6 +42,15 @@ KdTreeOptions fastOptions() {
 // fast, on the 409k teapot, the dragon and the 1.6 M teapot 1 to 9 % faster
 // (and the trees were built a quarter sooner).
 //
+// On small scenes, the other way, a block's test is costed at two steps:
+// a tree a quarter larger (the course's teapot: 738 KB against 581) with a
+// third fewer tests and an eighth more steps, which the caches still hold.
+// With leaf clusters, ropes and slabs, single rays took 0.96 to 0.98 of the
+// time, packets 0.95 to 0.96 on the course's teapot; 0.97 to 0.99 and 0.96
+// to 0.98 on teapots of 4,032 and 12,432 triangles; nothing measurable on
+// one of 25,440 or on the 100k teapot (costs of 1.5 and 3 did about as
+// well as 2).
+//
 // Leaf clusters of up to 32 leaves: single rays 0.78 to 0.84 of the time
 // on the large bench scenes, 0.98 on the course's teapot (16: 0.81 to
 // 0.86; 64 no better); packets walk the subtrees as before, except on the
@@ -64,7 +73,7 @@ KdTreeOptions quickestOptions(std::size_t triangles) {
   options.extra_depth = 0;
   options.empty_bonus = 0.3f;
   options.leaf_block_width = 8;
-  options.intersection_cost = triangles >= kQuickestLargeScene ? 0.5f : 1;
+  options.intersection_cost = triangles >= kQuickestLargeScene ? 0.5f : triangles < kQuickestSmallScene ? 2.0f : 1.0f;
   options.binned_above = 1024;
   options.leaf_cluster_size = 32;
   options.packet_cluster_width = triangles >= kQuickestClusterPackets8          ? 8

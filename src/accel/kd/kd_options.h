@@ -139,8 +139,10 @@ KdTreeOptions classicOptions();
 // quickest tree's.
 KdTreeOptions fastOptions();
 
-// Scenes of at least this many triangles are large to quickestOptions.
+// Scenes of at least this many triangles are large to quickestOptions, of
+// fewer than the second small.
 constexpr std::size_t kQuickestLargeScene = std::size_t(1) << 18;
+constexpr std::size_t kQuickestSmallScene = std::size_t(1) << 14;
 // From this many triangles on, the quickest tree's any-hit packets of four
 // (from the second, its nearest-hit packets of four too; from the third,
 // all its packets of eight) search its leaf clusters ray by ray.
@@ -151,9 +153,9 @@ constexpr std::size_t kQuickestClusterPackets8 = std::size_t(1) << 20;
 // benchmark's tree), traced with Möller-Trumbore's test, whose test the
 // leaf blocks are: fast without its refinement beyond the greedy SAH,
 // with a larger bonus for cutting off empty space, leaves as blocks of
-// eight, a block's test costed as one step (half a step on large scenes),
-// nodes of 1024 triangles or more binned, and leaf clusters of up to 32
-// leaves with ropes between the cells above them.
+// eight, a block's test costed as one step (half a step on large scenes,
+// two on small ones), nodes of 1024 triangles or more binned, and leaf
+// clusters of up to 32 leaves with ropes between the cells above them.
 KdTreeOptions quickestOptions(std::size_t triangles);
 
 std::string toString(SplitMethod);
