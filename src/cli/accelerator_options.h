@@ -15,13 +15,13 @@ struct AcceleratorArguments {
   unsigned leaf_size = 0, max_depth = 0, build_threads = 0;
   int extra_depth = -1;
   float traversal_cost = -1, intersection_cost = -1, empty_bonus = -1, termination_factor = -1;
-  int leaf_block_width = -1;  // -1: the preset's
-  int binned_above = -1;      // -1: the preset's
-  int leaf_cluster_size = -1; // -1: the preset's
-  int packet_clusters = -1;   // -1: the preset's
+  int leaf_block_width = -1;           // -1: the preset's
+  int binned_above = -1;               // -1: the preset's
+  int leaf_cluster_size = -1;          // -1: the preset's
+  int packet_clusters = -1;            // -1: the preset's
   int occlusion_packet_clusters = -1;  // -1: the preset's
-  int ropes = -1;             // -1: the preset's
-  int diagonal_slabs = -1;    // -1: the preset's
+  int ropes = -1;                      // -1: the preset's
+  int diagonal_slabs = -1;             // -1: the preset's
 };
 
 void addAcceleratorOptions(CLI::App& command, AcceleratorArguments& arguments);

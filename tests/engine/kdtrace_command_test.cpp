@@ -252,8 +252,8 @@ TEST_F(KdtraceCommand, RendersWithTheQuickestTree) {
     const KdTreeOptions options = quickestOptions(triangles);
     return std::make_pair(options.packet_cluster_width, options.occlusion_packet_cluster_width);
   };
-  EXPECT_EQ(widths(kQuickestClusterPackets4 - 1), std::make_pair(0u, 0u));
-  EXPECT_EQ(widths(kQuickestClusterPackets4), std::make_pair(0u, 4u));
+  EXPECT_EQ(widths(kQuickestClusterOcclusionPackets4 - 1), std::make_pair(0u, 0u));
+  EXPECT_EQ(widths(kQuickestClusterOcclusionPackets4), std::make_pair(0u, 4u));
   EXPECT_EQ(widths(kQuickestClusterNearestPackets4 - 1), std::make_pair(0u, 4u));
   EXPECT_EQ(widths(kQuickestClusterNearestPackets4), std::make_pair(4u, 4u));
   EXPECT_EQ(widths(kQuickestClusterPackets8 - 1), std::make_pair(4u, 4u));

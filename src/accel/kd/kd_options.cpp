@@ -73,15 +73,17 @@ KdTreeOptions quickestOptions(std::size_t triangles) {
   options.extra_depth = 0;
   options.empty_bonus = 0.3f;
   options.leaf_block_width = 8;
-  options.intersection_cost = triangles >= kQuickestLargeScene ? 0.5f : triangles < kQuickestSmallScene ? 2.0f : 1.0f;
+  options.intersection_cost = triangles >= kQuickestLargeScene   ? 0.5f
+                              : triangles >= kQuickestSmallScene ? 1.0f
+                                                                 : 2.0f;
   options.binned_above = 1024;
   options.leaf_cluster_size = 32;
   options.packet_cluster_width = triangles >= kQuickestClusterPackets8          ? 8
                                  : triangles >= kQuickestClusterNearestPackets4 ? 4
                                                                                 : 0;
-  options.occlusion_packet_cluster_width = triangles >= kQuickestClusterPackets8   ? 8
-                                           : triangles >= kQuickestClusterPackets4 ? 4
-                                                                                   : 0;
+  options.occlusion_packet_cluster_width = triangles >= kQuickestClusterPackets8            ? 8
+                                           : triangles >= kQuickestClusterOcclusionPackets4 ? 4
+                                                                                            : 0;
   // Ropes: single rays 0.96 to 0.98 of the time on the course's teapot,
   // 0.98 on the 100k teapot and the dragon, 1.00 on the 1.6 M teapot.
   options.cluster_ropes = true;

@@ -146,7 +146,7 @@ constexpr std::size_t kQuickestSmallScene = std::size_t(1) << 14;
 // From this many triangles on, the quickest tree's any-hit packets of four
 // (from the second, its nearest-hit packets of four too; from the third,
 // all its packets of eight) search its leaf clusters ray by ray.
-constexpr std::size_t kQuickestClusterPackets4 = std::size_t(1) << 16;
+constexpr std::size_t kQuickestClusterOcclusionPackets4 = std::size_t(1) << 16;
 constexpr std::size_t kQuickestClusterNearestPackets4 = std::size_t(1) << 18;
 constexpr std::size_t kQuickestClusterPackets8 = std::size_t(1) << 20;
 // The quickest trace measured, for a scene of this many triangles (the
