@@ -46,7 +46,7 @@ KdTreeOptions fastOptions() {
 // a tree a quarter larger (the course's teapot: 738 KB against 581) with a
 // third fewer tests and an eighth more steps, which the caches still hold.
 // With leaf clusters, ropes and slabs, single rays took 0.96 to 0.98 of the
-// time, packets 0.95 to 0.96 on the course's teapot; 0.97 to 0.99 and 0.96
+// time, packets 0.95 to 0.96 on the course's teapot; 0.97 to 1.00 and 0.96
 // to 0.98 on teapots of 4,032 and 12,432 triangles; nothing measurable on
 // one of 25,440 or on the 100k teapot (costs of 1.5 and 3 did about as
 // well as 2).
