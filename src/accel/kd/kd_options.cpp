@@ -85,7 +85,10 @@ KdTreeOptions quickestOptions(std::size_t triangles) {
                                            : triangles >= kQuickestClusterOcclusionPackets4 ? 4
                                                                                             : 0;
   // Ropes: single rays 0.96 to 0.98 of the time on the course's teapot,
-  // 0.98 on the 100k teapot and the dragon, 1.00 on the 1.6 M teapot.
+  // 0.98 on the 100k teapot and the dragon, 1.00 on the 1.6 M teapot when
+  // they came; measured again at stop 30 (the bench's tree without them
+  // against with), 0.94 on the course and 100k teapots, 0.96 on the 1.6 M
+  // teapot, 0.95 on the dragon.
   options.cluster_ropes = true;
   options.diagonal_slabs = true;
   return options;
