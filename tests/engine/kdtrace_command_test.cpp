@@ -236,7 +236,7 @@ TEST_F(KdtraceCommand, RendersWithTheQuickestTree) {
   EXPECT_FLOAT_EQ(quickestOptions(kQuickestSmallScene).intersection_cost, 1.0f);
   EXPECT_FLOAT_EQ(quickestOptions(kQuickestLargeScene - 1).intersection_cost, 1.0f);
   EXPECT_FLOAT_EQ(quickestOptions(kQuickestLargeScene).intersection_cost, 0.5f);
-  CommandResult large = run("render --accel quickest --test moller-trumbore --tess 70 --width 32 --height 32 "
+  CommandResult large = run("render --accel quickest --test moller-trumbore --tess 91 --width 32 --height 32 "
                             "--stats-json l.json");
   ASSERT_EQ(large.exit_code, 0) << large.err;
   EXPECT_GE(json("l.json")["triangles"].get<std::size_t>(), kQuickestLargeScene);
@@ -363,7 +363,7 @@ TEST_F(KdtraceCommand, DiagonalSlabsTakePrimaryRaysInFewerSteps) {
   EXPECT_LT(with["leaves_visited"], without["leaves_visited"]);
 }
 
-// From 2^18 triangles the bench's tree costs a block's test at half a step,
+// From 2^19 triangles the bench's tree costs a block's test at half a step,
 // unless --intersection-cost says otherwise, for every scene.
 TEST_F(KdtraceCommand, BenchCostsBlocksAtHalfAStepOnLargeScenes) {
   CommandResult large = run("bench --scenes teapot-1.6m --runs 1 --threads 1 --systems kdtrace --modes single "

@@ -40,7 +40,13 @@ KdTreeOptions fastOptions() {
 // traced 8 % slower, on the 100k teapot single rays 2 % faster and packets
 // 2 to 5 % slower, on the 208k teapot single rays 4 % faster and packets as
 // fast, on the 409k teapot, the dragon and the 1.6 M teapot 1 to 9 % faster
-// (and the trees were built a quarter sooner).
+// (and the trees were built a quarter sooner). That was on an Intel Xeon,
+// from 2^18 triangles. On the AMD EPYC, with leaf clusters, ropes and
+// slabs, half a step against one: the 200k teapot 1.04 (single rays and
+// packets), the 409k teapot 1.02 / 1.05 / 1.01 (single, packets of four,
+// of eight), a 639k one 1.01 / 1.03 / 0.99, the dragon (871k) 1.00 / 1.02
+// / 0.99, the 1.6 M teapot 0.97 / 0.98 / 0.98 (2026-12-23): half a step
+// from 2^19 (since stop 30).
 //
 // On small scenes, the other way, a block's test is costed at two steps:
 // a tree a quarter larger (the course's teapot: 738 KB against 581) with a

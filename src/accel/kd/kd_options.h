@@ -141,7 +141,7 @@ KdTreeOptions fastOptions();
 
 // Scenes of at least this many triangles are large to quickestOptions, of
 // fewer than the second small.
-constexpr std::size_t kQuickestLargeScene = std::size_t(1) << 18;
+constexpr std::size_t kQuickestLargeScene = std::size_t(1) << 19;
 constexpr std::size_t kQuickestSmallScene = std::size_t(1) << 14;
 // From this many triangles on, the quickest tree's any-hit packets of four
 // (from the second, its nearest-hit packets of four too; from the third,
