@@ -1,5 +1,7 @@
 #include "cli/accelerator_options.h"
 
+#include <type_traits>
+
 namespace kdtrace {
 
 void addAcceleratorOptions(CLI::App& command, AcceleratorArguments& a) {
@@ -97,14 +99,16 @@ AcceleratorChoice finishChoice(const AcceleratorArguments& a, std::size_t triang
   if (a.binned_above >= 0) kd.binned_above = static_cast<unsigned>(a.binned_above);
   if (a.leaf_cluster_size >= 0) kd.leaf_cluster_size = static_cast<unsigned>(a.leaf_cluster_size);
   // The preset's packet search of clusters and its ropes go with its
-  // clusters; asked for without them, the build refuses them.
-  if (a.packet_clusters >= 0) kd.packet_cluster_width = static_cast<unsigned>(a.packet_clusters);
-  else if (kd.leaf_cluster_size == 0) kd.packet_cluster_width = 0;
-  if (a.occlusion_packet_clusters >= 0)
-    kd.occlusion_packet_cluster_width = static_cast<unsigned>(a.occlusion_packet_clusters);
-  else if (kd.leaf_cluster_size == 0) kd.occlusion_packet_cluster_width = 0;
-  if (a.ropes >= 0) kd.cluster_ropes = a.ropes == 1;
-  else if (kd.leaf_cluster_size == 0) kd.cluster_ropes = false;
+  // clusters: without them they are off unless asked for, and the build
+  // refuses them then.
+  const auto with_clusters = [&](int given, auto& field) {
+    using Field = std::remove_reference_t<decltype(field)>;
+    if (given >= 0) field = static_cast<Field>(given);
+    else if (kd.leaf_cluster_size == 0) field = Field{};
+  };
+  with_clusters(a.packet_clusters, kd.packet_cluster_width);
+  with_clusters(a.occlusion_packet_clusters, kd.occlusion_packet_cluster_width);
+  with_clusters(a.ropes, kd.cluster_ropes);
   if (a.diagonal_slabs >= 0) kd.diagonal_slabs = a.diagonal_slabs == 1;
   return choice;
 }
