@@ -19,8 +19,14 @@ struct alignas(alignof(LanesType)) TriangleBlock {
   using Lanes = LanesType;
   static constexpr int kWidth = Lanes::kWidth;
 
-  // [component][lane], components x, y, z of a, then of e1, then of e2.
-  float a[3][kWidth], e1[3][kWidth], e2[3][kWidth];
+  // [component][lane], components x, y, z of e2, then of e1, then of a:
+  // the order in which the test reads them (its first product needs e2, its
+  // determinant e1, and a comes last), so that a block coming from memory
+  // is read line after line upwards, as the processor's prefetcher follows
+  // a stream. Laid out a, e1, e2, the test read the last lines first: on
+  // the AMD EPYC (Zen 3) the large scenes traced in 0.94 to 0.98 of the
+  // time with this order (the performance log, stop 31).
+  float e2[3][kWidth], e1[3][kWidth], a[3][kWidth];
 
   // Uninitialised, so that a tree's blocks are written once, by the thread
   // that fills them (makeLeafBlocks): clear() empties a block.
