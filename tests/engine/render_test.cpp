@@ -96,6 +96,33 @@ TEST(Render, EveryAcceleratorGivesBruteForcesImageOnTheCourseScene) {
   }
 }
 
+// The ladder's last rung is the bench's tree itself: built with
+// quickestOptions it is the same tree, node for node, and traces the course
+// image with the same work (scripts/ladder.py's last row is the same rung).
+TEST(Render, TheLaddersLastRungIsTheBenchsTree) {
+  const Mesh mesh = makeTeapot();
+  const TriangleSoup soup(mesh);
+  const AcceleratorChoice rung = ladder().back();
+  const AcceleratorChoice bench{"quickest", quickestOptions(soup.size())};
+  const KdTree a = buildKdTree(soup, rung.kd), b = buildKdTree(soup, bench.kd);
+  EXPECT_EQ(a.nodes.size(), b.nodes.size());
+  EXPECT_EQ(a.cluster_nodes.size(), b.cluster_nodes.size());
+  EXPECT_EQ(a.cluster_ropes.size(), b.cluster_ropes.size());
+  EXPECT_EQ(a.references, b.references);
+  EXPECT_EQ(a.bytes(), b.bytes());
+  EXPECT_EQ(a.diagonal_slabs.usable(), b.diagonal_slabs.usable());
+  RenderSettings settings;
+  settings.test = TriangleTestKind::moller_trumbore;
+  const TraceCounts x = render(mesh, makeAccelerator(soup, rung), Camera::course(256, 256), CourseLighting(), settings)
+                            .statistics.total();
+  const TraceCounts y = render(mesh, makeAccelerator(soup, bench), Camera::course(256, 256), CourseLighting(), settings)
+                            .statistics.total();
+  EXPECT_EQ(x.intersection_tests, y.intersection_tests);
+  EXPECT_EQ(x.traversal_steps, y.traversal_steps);
+  EXPECT_EQ(x.leaves_visited, y.leaves_visited);
+  EXPECT_EQ(x.cluster_box_blocks, y.cluster_box_blocks);
+}
+
 TEST(Render, CountsRaysHitsAndShadows) {
   const Mesh mesh = makeTeapot();
   const TriangleSoup soup(mesh);
