@@ -24,8 +24,9 @@ struct alignas(alignof(LanesType)) TriangleBlock {
   // determinant e1, and a comes last), so that a block coming from memory
   // is read line after line upwards, as the processor's prefetcher follows
   // a stream. Laid out a, e1, e2, the test read the last lines first: on
-  // the AMD EPYC (Zen 3) the large scenes traced in 0.94 to 0.98 of the
-  // time with this order (the performance log, stop 31).
+  // the AMD EPYC (Zen 3) the 1.6 M teapot traced in 0.92 to 0.99 of the
+  // time with this order, the dragon in 0.88 to 0.98 (the performance log,
+  // stop 31).
   float e2[3][kWidth], e1[3][kWidth], a[3][kWidth];
 
   // Uninitialised, so that a tree's blocks are written once, by the thread
