@@ -113,10 +113,11 @@ TEST(Render, TheLaddersLastRungIsTheBenchsTree) {
   EXPECT_EQ(a.diagonal_slabs.usable(), b.diagonal_slabs.usable());
   RenderSettings settings;
   settings.test = TriangleTestKind::moller_trumbore;
-  const TraceCounts x = render(mesh, makeAccelerator(soup, rung), Camera::course(256, 256), CourseLighting(), settings)
-                            .statistics.total();
-  const TraceCounts y = render(mesh, makeAccelerator(soup, bench), Camera::course(256, 256), CourseLighting(), settings)
-                            .statistics.total();
+  const auto counts = [&](const AcceleratorChoice& choice) {
+    return render(mesh, makeAccelerator(soup, choice), Camera::course(256, 256), CourseLighting(), settings)
+        .statistics.total();
+  };
+  const TraceCounts x = counts(rung), y = counts(bench);
   EXPECT_EQ(x.intersection_tests, y.intersection_tests);
   EXPECT_EQ(x.traversal_steps, y.traversal_steps);
   EXPECT_EQ(x.leaves_visited, y.leaves_visited);
