@@ -154,8 +154,9 @@ constexpr std::size_t kQuickestClusterPackets8 = std::size_t(1) << 20;
 // leaf blocks are: fast without its refinement beyond the greedy SAH,
 // with a larger bonus for cutting off empty space, leaves as blocks of
 // eight, a block's test costed as one step (half a step on large scenes,
-// two on small ones), nodes of 1024 triangles or more binned, and leaf
-// clusters of up to 32 leaves with ropes between the cells above them.
+// two on small ones), nodes of 1024 triangles or more binned, leaf
+// clusters of up to 32 leaves with ropes between the cells above them, and
+// the face diagonals' slabs for single rays.
 KdTreeOptions quickestOptions(std::size_t triangles);
 
 std::string toString(SplitMethod);
