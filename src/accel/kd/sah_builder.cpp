@@ -752,23 +752,20 @@ private:
   // Sorts the fresh events and merges them into the sorted list in place,
   // from the back (the list has room for them). No two events are equal: a
   // straddler's fresh events are those of its part the list does not hold.
-  // Which list the next event comes from is chosen without a branch (it
-  // cannot be predicted); once the list's own are all placed, the fresh
-  // ones left go before them.
+  // They are few (7 % of the merged events on the 1.6 M teapot), so each is
+  // inserted where it belongs, the list's events above it moved up by the
+  // number still to insert: the moving loop's branch is taken but once a
+  // fresh event, and the list's events below the lowest fresh one stay.
   static void mergeInto(EventList& fresh, EventList& list) {
     std::sort(fresh.data(), fresh.data() + fresh.size());
-    std::size_t i = list.size(), j = fresh.size(), k = i + j;
+    std::size_t i = list.size(), j = fresh.size();
     Event* out = list.data();
-    list.resize(k);
-    while (i > 0 && j > 0) {
-      const Event& own = out[i - 1];
-      const Event& added = fresh[j - 1];
-      const bool from_list = added < own;
-      out[--k] = *(from_list ? &own : &added);
-      i -= from_list;
-      j -= !from_list;
+    list.resize(i + j);
+    for (; j > 0; --j) {
+      const Event added = fresh[j - 1];
+      for (; i > 0 && added < out[i - 1]; --i) out[i - 1 + j] = out[i - 1];
+      out[i + j - 1] = added;
     }
-    std::copy(fresh.begin(), fresh.begin() + j, out);
   }
 
   const TriangleSoup& soup_;
