@@ -754,8 +754,10 @@ private:
   // straddler's fresh events are those of its part the list does not hold.
   // They are few (7 % of the merged events on the 1.6 M teapot), so each is
   // inserted where it belongs, the list's events above it moved up by the
-  // number still to insert: the moving loop's branch is taken but once a
-  // fresh event, and the list's events below the lowest fresh one stay.
+  // number still to insert: the moving loop's exit, once a fresh event, is
+  // its only branch that goes the other way, and the list's events below
+  // the lowest fresh one stay where they are. (Choosing the next event of
+  // either list without a branch made each choice wait for the one before.)
   static void mergeInto(EventList& fresh, EventList& list) {
     std::sort(fresh.data(), fresh.data() + fresh.size());
     std::size_t i = list.size(), j = fresh.size();
