@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <variant>
 
 namespace kdtrace::testing {
 namespace {
@@ -102,9 +103,10 @@ TEST(Render, EveryAcceleratorGivesBruteForcesImageOnTheCourseScene) {
 TEST(Render, TheLaddersLastRungIsTheBenchsTree) {
   const Mesh mesh = makeTeapot();
   const TriangleSoup soup(mesh);
-  const AcceleratorChoice rung = ladder().back();
-  const AcceleratorChoice bench{"quickest", quickestOptions(soup.size())};
-  const KdTree a = buildKdTree(soup, rung.kd), b = buildKdTree(soup, bench.kd);
+  const Accelerator rung = makeAccelerator(soup, ladder().back());
+  const Accelerator bench = makeAccelerator(soup, {"quickest", quickestOptions(soup.size())});
+  const KdTree& a = std::get<KdAccelerator>(rung).tree();
+  const KdTree& b = std::get<KdAccelerator>(bench).tree();
   EXPECT_EQ(a.nodes.size(), b.nodes.size());
   EXPECT_EQ(a.cluster_nodes.size(), b.cluster_nodes.size());
   EXPECT_EQ(a.cluster_ropes.size(), b.cluster_ropes.size());
@@ -113,9 +115,8 @@ TEST(Render, TheLaddersLastRungIsTheBenchsTree) {
   EXPECT_EQ(a.diagonal_slabs.usable(), b.diagonal_slabs.usable());
   RenderSettings settings;
   settings.test = TriangleTestKind::moller_trumbore;
-  const auto counts = [&](const AcceleratorChoice& choice) {
-    return render(mesh, makeAccelerator(soup, choice), Camera::course(256, 256), CourseLighting(), settings)
-        .statistics.total();
+  const auto counts = [&](const Accelerator& accelerator) {
+    return render(mesh, accelerator, Camera::course(256, 256), CourseLighting(), settings).statistics.total();
   };
   const TraceCounts x = counts(rung), y = counts(bench);
   EXPECT_EQ(x.intersection_tests, y.intersection_tests);
