@@ -143,6 +143,15 @@ const Measurement* comparator(const std::vector<Measurement>& all, const Measure
   return nullptr;
 }
 
+// The same system's and mode's one-thread measurement, for a measurement
+// with more threads (none for one thread).
+const Measurement* oneThreadOf(const std::vector<Measurement>& all, const Measurement& m) {
+  if (m.threads == 1) return nullptr;
+  for (const Measurement& other : all)
+    if (other.system == m.system && other.mode == m.mode && other.threads == 1) return &other;
+  return nullptr;
+}
+
 // Calls f with the engine's test that --test names: f(MollerTrumboreTest{})
 // or f(OptimizedTest{}), the two the packet tracer has.
 template <typename F>
@@ -253,6 +262,20 @@ std::vector<bool> quietestRuns(const CoreProbes& probes) {
   return quiet;
 }
 
+// The runs whose cores probed alike, the busiest within a tenth of the
+// quietest. The tiles go to whichever thread is free, so a two-thread image
+// runs at the sum of its cores' speeds and a one-thread image at one's: on
+// cores that differ (one shared with another tenant's hyperthread) the
+// speed-up measures how much they differ as much as how the tracer scales.
+// The engine loses more of its speed on a shared core than Embree does
+// (performance-log.md), so that its speed-up on unlike cores falls further
+// below two than Embree's.
+std::vector<bool> alikeCoreRuns(const CoreProbes& probes) {
+  std::vector<bool> alike;
+  for (const std::vector<double>& run : probes) alike.push_back(most(run) <= 1.1 * least(run));
+  return alike;
+}
+
 // The median of a's image time over b's, run by run, over the runs marked.
 double medianRatio(const Measurement& a, const Measurement& b, const std::vector<bool>& runs) {
   std::vector<double> ratios;
@@ -343,6 +366,9 @@ nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments&
   result["core_probe_ns"] = core_probes;
   const std::vector<bool> quiet = quietestRuns(core_probes);
   result["quietest_runs"] = std::count(quiet.begin(), quiet.end(), true);
+  const std::vector<bool> alike = alikeCoreRuns(core_probes);
+  const auto alike_runs = std::count(alike.begin(), alike.end(), true);
+  result["alike_core_runs"] = alike_runs;
   for (const Measurement& m : measurements) {
     const double seconds = median(m.times);
     const double rays = double(size) * size + double(m.counts.hits);
@@ -363,6 +389,10 @@ nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments&
     if (const Measurement* e = comparator(measurements, m); e && m.system != "embree") {
       j["ratio_to_embree"] = seconds / median(e->times);
       j["ratio_to_embree_quietest"] = medianRatio(m, *e, quiet);
+    }
+    if (const Measurement* one = oneThreadOf(measurements, m)) {
+      j["speedup_over_one_thread"] = medianRatio(*one, m, std::vector<bool>(m.times.size(), true));
+      if (alike_runs > 0) j["speedup_over_one_thread_alike_cores"] = medianRatio(*one, m, alike);
     }
     result["results"].push_back(j);
   }
@@ -402,21 +432,27 @@ void printScene(const nlohmann::ordered_json& s) {
   if (s.contains("embree_bytes_per_triangle"))
     std::printf("; Embree's BVH %.1f bytes per triangle", s["embree_bytes_per_triangle"].get<double>());
   std::printf("\n");
-  std::printf("  %-13s %-8s %7s %9s %10s %9s %9s %9s %8s %9s\n", "system", "rays", "threads", "build s", "trace ms",
-              "Mrays/s", "hits", "occluded", "/ embree", "quietest");
+  std::printf("  %-13s %-8s %7s %9s %10s %9s %9s %9s %8s %9s %9s %6s\n", "system", "rays", "threads", "build s",
+              "trace ms", "Mrays/s", "hits", "occluded", "/ embree", "quietest", "speed-up", "alike");
   for (const auto& r : s["results"]) {
     const std::string ratio = figure(r, "ratio_to_embree", "%.2f", "");
     const std::string quietest = figure(r, "ratio_to_embree_quietest", "%.2f", "");
-    std::printf("  %-13s %-8s %7d %9.3f %10.2f %9.1f %9llu %9llu %8s %9s\n", r["system"].get<std::string>().c_str(),
-                r["mode"].get<std::string>().c_str(), r["threads"].get<int>(), r["build_seconds"].get<double>(),
-                r["trace_ms"].get<double>(), r["mrays_per_second"].get<double>(),
-                static_cast<unsigned long long>(r["hits"].get<std::uint64_t>()),
-                static_cast<unsigned long long>(r["occluded"].get<std::uint64_t>()), ratio.c_str(), quietest.c_str());
+    const std::string speedup = figure(r, "speedup_over_one_thread", "%.2f", "");
+    const std::string alike = figure(r, "speedup_over_one_thread_alike_cores", "%.2f", "");
+    std::printf("  %-13s %-8s %7d %9.3f %10.2f %9.1f %9llu %9llu %8s %9s %9s %6s\n",
+                r["system"].get<std::string>().c_str(), r["mode"].get<std::string>().c_str(),
+                r["threads"].get<int>(), r["build_seconds"].get<double>(), r["trace_ms"].get<double>(),
+                r["mrays_per_second"].get<double>(), static_cast<unsigned long long>(r["hits"].get<std::uint64_t>()),
+                static_cast<unsigned long long>(r["occluded"].get<std::uint64_t>()), ratio.c_str(), quietest.c_str(),
+                speedup.c_str(), alike.c_str());
   }
   printCoreProbes(s);
   std::printf("  quietest: the median of the runs' ratios over the %d runs whose busiest core probed within a "
               "quarter of the quietest run's\n",
               s["quietest_runs"].get<int>());
+  std::printf("  speed-up: the median of the runs' one-thread image time over this one's; alike: over the %d runs "
+              "whose cores probed within a tenth of each other\n",
+              s["alike_core_runs"].get<int>());
 }
 
 // The medians over the runs of the quietest core's probe and of the

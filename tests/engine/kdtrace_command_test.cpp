@@ -165,8 +165,30 @@ TEST_F(KdtraceCommand, BenchReportsEverySystemsFigures) {
     }
   }
   EXPECT_NE(result.out.find("core probe before the runs, ns a round"), std::string::npos) << result.out;
+  EXPECT_GE(scene["alike_core_runs"].get<int>(), 0);
+  EXPECT_LE(scene["alike_core_runs"].get<int>(), 2);
+  EXPECT_NE(result.out.find("speed-up: the median of the runs' one-thread image time"), std::string::npos)
+      << result.out;
+  const auto row = [&](const nlohmann::json& of, int threads) -> const nlohmann::json& {
+    for (const auto& r : scene["results"])
+      if (r["system"] == of["system"] && r["mode"] == of["mode"] && r["threads"] == threads) return r;
+    ADD_FAILURE() << "no " << threads << "-thread row for " << of;
+    return of;
+  };
   int engine_rows = 0;
   for (const auto& r : scene["results"]) {
+    // A two-thread row's speed-up: its runs against the one-thread row's,
+    // run by run (the median of two runs, their mean).
+    if (r["threads"] == 1) {
+      EXPECT_FALSE(r.contains("speedup_over_one_thread")) << r;
+    } else {
+      const std::vector<double> one = row(r, 1)["trace_ms_runs"].get<std::vector<double>>();
+      const std::vector<double> two = r["trace_ms_runs"].get<std::vector<double>>();
+      ASSERT_EQ(one.size(), 2u);
+      ASSERT_EQ(two.size(), 2u);
+      EXPECT_NEAR(r["speedup_over_one_thread"].get<double>(), (one[0] / two[0] + one[1] / two[1]) / 2, 1e-9);
+      EXPECT_EQ(r.contains("speedup_over_one_thread_alike_cores"), scene["alike_core_runs"].get<int>() > 0) << r;
+    }
     for (const char* key : {"system", "mode", "threads", "build_seconds", "trace_ms", "trace_ms_least", "trace_ms_most",
                             "trace_ms_runs", "mrays_per_second", "hits", "occluded"})
       EXPECT_TRUE(r.contains(key)) << key;
