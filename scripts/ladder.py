@@ -44,7 +44,8 @@ STEPS = [
 # once, then with the SAH costing a block's test as two traversal steps
 # (the quickest preset's cost on small scenes such as this one), then with
 # the upper levels binned for a quicker build, then with leaf clusters,
-# the ropes between the cells above them and the face diagonals' slabs:
+# the ropes between the cells above them and the face diagonals' slabs,
+# then with the SAH weighing the shadow rays that start on the surface:
 # the last is the benchmark's tree (quickest).
 QUICKEST = ["--accel", "fast", "--termination-factor", "1", "--extra-depth", "0", "--empty-bonus", "0.3"]
 BLOCKS = QUICKEST + ["--test", "moller-trumbore", "--leaf-blocks", "8"]
@@ -59,7 +60,9 @@ TRADE_OFFS = [
     ("+ nodes of 1024 triangles or more binned", COSTED + ["--binned-above", "1024"]),
     ("+ leaf clusters of 32", CLUSTERS),
     ("+ ropes between the cells above them", CLUSTERS + ["--ropes", "1"]),
-    ("+ face diagonals' slabs: quickest (bench)", CLUSTERS + ["--ropes", "1", "--diagonal-slabs", "1"]),
+    ("+ face diagonals' slabs", CLUSTERS + ["--ropes", "1", "--diagonal-slabs", "1"]),
+    ("+ shadow rays' origins in the SAH: quickest (bench)",
+     CLUSTERS + ["--ropes", "1", "--diagonal-slabs", "1", "--origin-weight", "0.5"]),
 ]
 
 

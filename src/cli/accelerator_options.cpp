@@ -36,6 +36,10 @@ void addAcceleratorOptions(CLI::App& command, AcceleratorArguments& a) {
       ->check(CLI::PositiveNumber);
   command.add_option("--empty-bonus", a.empty_bonus, "SAH discount for cutting off empty space (default 0.2)")
       ->check(CLI::Range(0.0f, 0.99f));
+  command.add_option("--origin-weight", a.origin_weight,
+                     "SAH: weight of rays starting on the surface (shadow rays), which start in a child by its share "
+                     "of the triangles (default 0; quickest: 0.5)")
+      ->check(CLI::Range(0.0f, 100.0f));
   command.add_option("--termination-factor", a.termination_factor,
                      "SAH: a node becomes a leaf when splitting costs this many times the leaf "
                      "(default 1; below 1 fewer splits; fast: 1.3, which lets leaves hug the surface)")
@@ -95,6 +99,7 @@ AcceleratorChoice finishChoice(const AcceleratorArguments& a, std::size_t triang
   if (a.intersection_cost > 0) kd.intersection_cost = a.intersection_cost;
   if (a.empty_bonus >= 0) kd.empty_bonus = a.empty_bonus;
   if (a.termination_factor > 0) kd.termination_factor = a.termination_factor;
+  if (a.origin_weight >= 0) kd.origin_weight = a.origin_weight;
   if (a.leaf_block_width >= 0) kd.leaf_block_width = static_cast<unsigned>(a.leaf_block_width);
   if (a.binned_above >= 0) kd.binned_above = static_cast<unsigned>(a.binned_above);
   if (a.leaf_cluster_size >= 0) kd.leaf_cluster_size = static_cast<unsigned>(a.leaf_cluster_size);

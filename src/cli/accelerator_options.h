@@ -14,7 +14,7 @@ struct AcceleratorArguments {
   std::string split, straddle, bounds, traversal;
   unsigned leaf_size = 0, max_depth = 0, build_threads = 0;
   int extra_depth = -1;
-  float traversal_cost = -1, intersection_cost = -1, empty_bonus = -1, termination_factor = -1;
+  float traversal_cost = -1, intersection_cost = -1, empty_bonus = -1, termination_factor = -1, origin_weight = -1;
   int leaf_block_width = -1;           // -1: the preset's
   int binned_above = -1;               // -1: the preset's
   int leaf_cluster_size = -1;          // -1: the preset's

@@ -40,6 +40,7 @@ nlohmann::ordered_json configuration(const AcceleratorChoice& choice) {
   c["intersection_cost"] = decimal(kd.intersection_cost);
   c["empty_bonus"] = decimal(kd.empty_bonus);
   c["termination_factor"] = decimal(kd.termination_factor);
+  c["origin_weight"] = decimal(kd.origin_weight);
   c["leaf_block_width"] = kd.leaf_block_width;
   c["binned_above"] = kd.binned_above;
   c["leaf_cluster_size"] = kd.leaf_cluster_size;

@@ -4,6 +4,7 @@
 #include "accel/kd/kd_accelerator.h"
 #include "accel/kd/kd_build_support.h"
 #include "accel/kd/kd_builder.h"
+#include "accel/kd/sah_split.h"
 #include "engine/test_scenes.h"
 #include "scene/teapot.h"
 
@@ -579,6 +580,25 @@ TEST(KdStructure, EmptySceneGivesAnEmptyLeaf) {
     EXPECT_TRUE(tree.nodes[0].isLeaf());
     EXPECT_EQ(tree.nodes[0].leafTriangles().count, 0u);
   }
+}
+
+// A split's cost with rays starting inside the node weighted in: each
+// child's probability is the outside rays' area share mixed with its share
+// of the triangles, weight 1 giving each half. The unit cube, split at a
+// quarter of x: areas 2 (1 + 0.25 * 2) / 6 = 0.5 below and 5 / 6 above.
+TEST(KdStructure, OriginWeightMixesTheChildrensTriangleShares) {
+  KdTreeOptions options = fastOptions();  // no leaf blocks: a leaf's tests are its triangles
+  options.traversal_cost = 1;
+  options.intersection_cost = 1.5f;
+  const Bounds3 cube(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  const float plain = SplitCost(options, cube, 0, 10)(0.25f, std::int32_t{3}, std::int32_t{8});
+  EXPECT_NEAR(plain, 1 + 1.5f * (0.5f * 3 + 5.0f / 6 * 8), 1e-5f);
+  options.origin_weight = 0;
+  EXPECT_EQ(SplitCost(options, cube, 0, 10)(0.25f, std::int32_t{3}, std::int32_t{8}), plain);  // bit for bit
+  options.origin_weight = 1;
+  const float below = 0.5f * 0.5f + 0.5f * 0.3f, above = 0.5f * 5.0f / 6 + 0.5f * 0.8f;
+  EXPECT_NEAR(SplitCost(options, cube, 0, 10)(0.25f, std::int32_t{3}, std::int32_t{8}),
+              1 + 1.5f * (below * 3 + above * 8), 1e-5f);
 }
 
 TEST(KdStructure, SahSeparatesTwoDistantClusters) {

@@ -220,10 +220,11 @@ TEST_F(KdtraceCommand, BenchReportsEverySystemsFigures) {
   EXPECT_NE(result.out.find("teapot: 6320 triangles"), std::string::npos) << result.out;
   // By default the quickest tree: fast without its refinement beyond the
   // greedy SAH, with a larger empty bonus and leaf blocks of eight, a
-  // block's test costed as two steps on the small teapot, tested by
-  // Möller-Trumbore.
+  // block's test costed as two steps on the small teapot and the shadow
+  // rays' origins weighed in, tested by Möller-Trumbore.
   EXPECT_EQ(bench["accelerator"]["name"], "quickest");
   EXPECT_FLOAT_EQ(bench["accelerator"]["termination_factor"].get<float>(), 1.0f);
+  EXPECT_FLOAT_EQ(bench["accelerator"]["origin_weight"].get<float>(), 0.5f);
   EXPECT_EQ(bench["accelerator"]["extra_depth"], 0);
   EXPECT_FLOAT_EQ(bench["accelerator"]["empty_bonus"].get<float>(), 0.3f);
   EXPECT_EQ(bench["accelerator"]["leaf_block_width"], 8);
@@ -299,11 +300,11 @@ struct CourseTeapotCounts {
   long steps_with_slabs, tests_with_slabs;
 };
 #if defined(__FMA__)
-constexpr CourseTeapotCounts kCourseTeapot{882086, 770665, 50560, 589689, 769198, 50413,
-                                           189046, 502108, 431764, 762993};
+constexpr CourseTeapotCounts kCourseTeapot{856576, 659319, 48928, 577999, 658703, 48843,
+                                           198601, 499063, 425202, 654598};
 #else
-constexpr CourseTeapotCounts kCourseTeapot{882105, 770721, 50563, 589693, 769254, 50416,
-                                           189044, 502111, 431767, 763049};
+constexpr CourseTeapotCounts kCourseTeapot{856604, 659386, 48934, 578004, 658770, 48849,
+                                           198604, 499076, 425215, 654665};
 #endif
 
 // Leaf clusters take single rays through the course's teapot in a third
@@ -570,9 +571,10 @@ TEST_F(KdtraceCommand, BenchMeasuresTheSystemsAndModesNamed) {
 
 TEST_F(KdtraceCommand, BenchTakesTheTreesOptionsButNotBruteForce) {
   CommandResult refined = run("bench --scenes teapot --runs 1 --threads 1 --termination-factor 1.3 --extra-depth 4 "
-                              "--json bench.json");
+                              "--origin-weight 0 --json bench.json");
   ASSERT_EQ(refined.exit_code, 0) << refined.err;
   EXPECT_FLOAT_EQ(json("bench.json")["accelerator"]["termination_factor"].get<float>(), 1.3f);
+  EXPECT_FLOAT_EQ(json("bench.json")["accelerator"]["origin_weight"].get<float>(), 0.0f);
   CommandResult course =
       run("bench --scenes teapot --runs 1 --threads 1 --test optimized --leaf-blocks 0 --json bench.json");
   ASSERT_EQ(course.exit_code, 0) << course.err;

@@ -50,7 +50,9 @@ std::vector<AcceleratorChoice> ladder() {
   quickest.cluster_ropes = true;
   add("+ ropes", quickest);
   quickest.diagonal_slabs = true;
-  add("+ diagonal slabs (the bench's tree)", quickest);
+  add("+ diagonal slabs", quickest);
+  quickest.origin_weight = 0.5f;
+  add("+ origin weight (the bench's tree)", quickest);
   return choices;
 }
 
@@ -123,6 +125,31 @@ TEST(Render, TheLaddersLastRungIsTheBenchsTree) {
   EXPECT_EQ(x.traversal_steps, y.traversal_steps);
   EXPECT_EQ(x.leaves_visited, y.leaves_visited);
   EXPECT_EQ(x.cluster_box_blocks, y.cluster_box_blocks);
+}
+
+// Weighing the shadow rays that start on the surface (the quickest
+// preset's origin weight) gives the course's teapot a tree whose shadow
+// rays make a tenth fewer tests or more, to the same answers; the primary
+// rays' tests fall too, in about as many steps.
+TEST(Render, OriginWeightCutsTheShadowRaysTests) {
+  const Mesh mesh = makeTeapot();
+  const TriangleSoup soup(mesh);
+  KdTreeOptions options = quickestOptions(soup.size());
+  ASSERT_EQ(options.origin_weight, 0.5f);
+  const Accelerator weighted = makeAccelerator(soup, {"weighted", options});
+  options.origin_weight = 0;
+  const Accelerator plain = makeAccelerator(soup, {"plain", options});
+  RenderSettings settings;
+  settings.test = TriangleTestKind::moller_trumbore;
+  const auto statistics = [&](const Accelerator& accelerator) {
+    return render(mesh, accelerator, Camera::course(256, 256), CourseLighting(), settings).statistics;
+  };
+  const RenderStatistics a = statistics(weighted), b = statistics(plain);
+  EXPECT_EQ(a.hits, b.hits);
+  EXPECT_EQ(a.occluded, b.occluded);
+  EXPECT_LT(a.shadow.intersection_tests, 0.9 * b.shadow.intersection_tests);
+  EXPECT_LT(a.primary.intersection_tests, 0.9 * b.primary.intersection_tests);
+  EXPECT_LT(a.total().traversal_steps, 1.05 * b.total().traversal_steps);
 }
 
 TEST(Render, CountsRaysHitsAndShadows) {

@@ -87,12 +87,19 @@ std::vector<KdTreeOptions> allKdVariants() {
   tight_slabs.bounds = ChildBounds::tight;
   tight_slabs.diagonal_slabs = true;
   variants.push_back(tight_slabs);
+  // The shadow rays' origins weighed heavily in the SAH, with the
+  // straddlers left in their nodes (whose cost the weight leaves alone).
+  KdTreeOptions origin_weighted = fastOptions();
+  origin_weighted.straddle = StraddlePolicy::node;
+  origin_weighted.origin_weight = 2;
+  variants.push_back(origin_weighted);
   return variants;
 }
 
 std::string describe(const KdTreeOptions& o) {
   std::string name = toString(o.split) + "/" + toString(o.straddle) + "/" + toString(o.bounds) + "/" + toString(o.traversal);
   if (o.termination_factor != 1) name += "/termination " + std::to_string(o.termination_factor);
+  if (o.origin_weight != 0) name += "/origin weight " + std::to_string(o.origin_weight);
   if (o.leaf_block_width > 0) name += "/leaf blocks of " + std::to_string(o.leaf_block_width);
   if (o.binned_above > 0) name += "/binned above " + std::to_string(o.binned_above);
   if (o.leaf_cluster_size > 0) name += "/leaf clusters of " + std::to_string(o.leaf_cluster_size);

@@ -82,6 +82,11 @@ KdTreeOptions quickestOptions(std::size_t triangles) {
   options.intersection_cost = triangles >= kQuickestLargeScene   ? 0.5f
                               : triangles >= kQuickestSmallScene ? 1.0f
                                                                  : 2.0f;
+  // Shadow rays' origins weighted half as much as the rays from outside:
+  // against the plain SAH, single rays 0.95 to 0.98 of the time on the
+  // bench's scenes, packets 0.96 to 1.00 (an AMD EPYC, Zen 3; weights of
+  // 0.25 to 2 measured, 2 best on the course's teapot alone).
+  options.origin_weight = 0.5f;
   options.binned_above = 1024;
   options.leaf_cluster_size = 32;
   options.packet_cluster_width = triangles >= kQuickestClusterPackets8          ? 8

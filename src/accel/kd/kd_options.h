@@ -56,6 +56,16 @@ struct KdTreeOptions {
   // such as the first of the two that part triangles meeting along a
   // diagonal of the cell, so that leaves hug the surface more closely.
   float termination_factor = 1.0f;
+  // The weight, beside the rays coming from outside a node, of rays that
+  // start inside it: shadow rays, which start on the surface (cf.
+  // Fabianowski, Fowler and Dingliana, "A Cost Metric for Scene-Interior
+  // Ray Origins", 2009, whose origins fill the volume). Such a ray starts
+  // in a child with the probability of the child's share of the node's
+  // triangles, not of its surface area, and tests all of the leaf it
+  // starts in, however large. The SAH alone lets leaves on the surface
+  // grow, their block tests being cheap for rays from outside. 0: the
+  // plain SAH.
+  float origin_weight = 0.0f;
 
   // 4 or 8: leaves as blocks of this many triangles, precomputed for one
   // SSE or AVX test of a ray against all of them (Möller-Trumbore; other

@@ -42,7 +42,8 @@ public:
       : lo_(box.lo[axis]), hi_(box.hi[axis]), count_(static_cast<std::int32_t>(count)),
         straddlers_stay_(options.straddle == StraddlePolicy::node ? ~0 : 0), empty_bonus_(1 - options.empty_bonus),
         traversal_cost_(options.traversal_cost), intersection_cost_(options.intersection_cost),
-        leaf_tests_(options.leafTestCount()) {
+        leaf_tests_(options.leafTestCount()), outside_share_(1 / (1 + options.origin_weight)),
+        inside_share_per_triangle_(count > 0 ? (1 - outside_share_) / static_cast<float>(count) : 0) {
     // A child's area is 2 (d1 d2 + length (d1 + d2)), d1 and d2 the extents
     // across the axis. Areas overflow for boxes wider than about 1e19 (and
     // their inverses for boxes narrower than about 1e-19); the SAH needs
@@ -70,11 +71,16 @@ public:
   float operator()(float position, std::int32_t below, std::int32_t above) const {
     const float p_below = 2 * (across_ + (position - lo_) * unit_inverse_ * around_) * inverse_area_;
     const float p_above = 2 * (across_ + (hi_ - position) * unit_inverse_ * around_) * inverse_area_;
-    // With straddle=node the straddlers stay here and are tested whenever
-    // the node is visited; otherwise they count on both sides.
+    // A child's probability: of a ray from outside its area's share, of a
+    // ray starting inside its triangles' share (KdTreeOptions::
+    // origin_weight). Without the weight, 1 * p + 0: the plain SAH's, bit
+    // for bit. With straddle=node the straddlers stay here and are tested
+    // whenever the node is visited; otherwise they count on both sides.
     const std::int32_t straddling = (below + above - count_) & straddlers_stay_;
-    const float tests = static_cast<float>(straddling) + p_below * leaf_tests_(below - straddling) +
-                        p_above * leaf_tests_(above - straddling);
+    const float q_below = outside_share_ * p_below + inside_share_per_triangle_ * static_cast<float>(below);
+    const float q_above = outside_share_ * p_above + inside_share_per_triangle_ * static_cast<float>(above);
+    const float tests = static_cast<float>(straddling) + q_below * leaf_tests_(below - straddling) +
+                        q_above * leaf_tests_(above - straddling);
     const float bonus = ((below == 0) | (above == 0)) ? empty_bonus_ : 1.0f;
     return bonus * (traversal_cost_ + intersection_cost_ * tests);
   }
@@ -91,6 +97,8 @@ private:
   float empty_bonus_;  // the factor for a split cutting off empty space
   float traversal_cost_, intersection_cost_;
   KdTreeOptions::LeafTestCount leaf_tests_;
+  // The two kinds of ray's shares of all rays, the second per triangle.
+  float outside_share_, inside_share_per_triangle_;
   float unit_inverse_ = 1;  // the box's unit of length, inverted: 1 but for vast boxes
   float across_, around_, inverse_area_;
 };
