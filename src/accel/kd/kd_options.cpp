@@ -84,8 +84,11 @@ KdTreeOptions quickestOptions(std::size_t triangles) {
                                                                  : 2.0f;
   // Shadow rays' origins weighted half as much as the rays from outside:
   // against the plain SAH, single rays 0.95 to 0.98 of the time on the
-  // bench's scenes, packets 0.96 to 1.00 (an AMD EPYC, Zen 3; weights of
-  // 0.25 to 2 measured, 2 best on the course's teapot alone).
+  // bench's scenes and packets 0.96 to 1.00 in the first sweep, single
+  // rays 0.98 to 0.99 and packets 0.99 to 1.00 when checked again (an AMD
+  // EPYC, Zen 3; weights of 0.25 to 2 measured, 2 as good on the course's
+  // teapot alone, 5 to 18 % slower on the large scenes), with a tenth
+  // fewer tests and a tree that builds in 0.87 of the time.
   options.origin_weight = 0.5f;
   options.binned_above = 1024;
   options.leaf_cluster_size = 32;
