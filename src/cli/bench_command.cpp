@@ -137,19 +137,23 @@ bool contains(const std::vector<std::string>& names, const std::string& name) {
   return std::find(names.begin(), names.end(), name) != names.end();
 }
 
-const Measurement* comparator(const std::vector<Measurement>& all, const Measurement& m) {
+// The measurement of the system, mode and thread count (none if not measured).
+const Measurement* measurementOf(const std::vector<Measurement>& all, const std::string& system,
+                                 const std::string& mode, int threads) {
   for (const Measurement& other : all)
-    if (other.system == "embree" && other.mode == m.mode && other.threads == m.threads) return &other;
+    if (other.system == system && other.mode == mode && other.threads == threads) return &other;
   return nullptr;
+}
+
+// Embree's measurement of the same mode and threads.
+const Measurement* comparator(const std::vector<Measurement>& all, const Measurement& m) {
+  return measurementOf(all, "embree", m.mode, m.threads);
 }
 
 // The same system's and mode's one-thread measurement, for a measurement
 // with more threads (none for one thread).
 const Measurement* oneThreadOf(const std::vector<Measurement>& all, const Measurement& m) {
-  if (m.threads == 1) return nullptr;
-  for (const Measurement& other : all)
-    if (other.system == m.system && other.mode == m.mode && other.threads == 1) return &other;
-  return nullptr;
+  return m.threads == 1 ? nullptr : measurementOf(all, m.system, m.mode, 1);
 }
 
 // Calls f with the engine's test that --test names: f(MollerTrumboreTest{})
