@@ -45,8 +45,9 @@ STEPS = [
 # (the quickest preset's cost on small scenes such as this one), then with
 # the upper levels binned for a quicker build, then with leaf clusters,
 # the ropes between the cells above them and the face diagonals' slabs,
-# then with the SAH weighing the shadow rays that start on the surface:
-# the last is the benchmark's tree (quickest).
+# then with the SAH weighing the shadow rays that start on the surface,
+# then with groups of clusters: the last is the benchmark's tree
+# (quickest).
 QUICKEST = ["--accel", "fast", "--termination-factor", "1", "--extra-depth", "0", "--empty-bonus", "0.3"]
 BLOCKS = QUICKEST + ["--test", "moller-trumbore", "--leaf-blocks", "8"]
 COSTED = BLOCKS + ["--intersection-cost", "2"]
@@ -61,8 +62,10 @@ TRADE_OFFS = [
     ("+ leaf clusters of 32", CLUSTERS),
     ("+ ropes between the cells above them", CLUSTERS + ["--ropes", "1"]),
     ("+ face diagonals' slabs", CLUSTERS + ["--ropes", "1", "--diagonal-slabs", "1"]),
-    ("+ shadow rays' origins in the SAH: quickest (bench)",
+    ("+ shadow rays' origins in the SAH",
      CLUSTERS + ["--ropes", "1", "--diagonal-slabs", "1", "--origin-weight", "0.5"]),
+    ("+ groups of up to 16 clusters: quickest (bench)",
+     CLUSTERS + ["--ropes", "1", "--diagonal-slabs", "1", "--origin-weight", "0.5", "--cluster-groups", "16"]),
 ]
 
 

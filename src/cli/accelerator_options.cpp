@@ -57,6 +57,10 @@ void addAcceleratorOptions(CLI::App& command, AcceleratorArguments& a) {
                      "subtrees of at most this many leaves with triangles searched by their leaves' boxes (SIMD slab "
                      "tests), not by their splits; ordered traversal of cells only (0: none, classic's and fast's)")
       ->check(CLI::Range(0, 32));
+  command.add_option("--cluster-groups", a.cluster_groups,
+                     "subtrees above the leaf clusters holding 2 to this many of them searched by the clusters' boxes "
+                     "(SIMD slab tests of eight), not by their splits (0: none)")
+      ->check(CLI::Range(0, 32));
   command.add_option("--packet-clusters", a.packet_clusters,
                      "nearest-hit packets of at most this many rays (4 or 8) search the leaf clusters ray by ray, "
                      "walking only the tree above them (0: none; quickest: 4 from 2^18 triangles, 8 from 2^20)")
@@ -114,6 +118,7 @@ AcceleratorChoice finishChoice(const AcceleratorArguments& a, std::size_t triang
   with_clusters(a.packet_clusters, kd.packet_cluster_width);
   with_clusters(a.occlusion_packet_clusters, kd.occlusion_packet_cluster_width);
   with_clusters(a.ropes, kd.cluster_ropes);
+  with_clusters(a.cluster_groups, kd.cluster_group_size);
   if (a.diagonal_slabs >= 0) kd.diagonal_slabs = a.diagonal_slabs == 1;
   return choice;
 }

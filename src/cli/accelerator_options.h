@@ -18,6 +18,7 @@ struct AcceleratorArguments {
   int leaf_block_width = -1;           // -1: the preset's
   int binned_above = -1;               // -1: the preset's
   int leaf_cluster_size = -1;          // -1: the preset's
+  int cluster_groups = -1;             // -1: the preset's
   int packet_clusters = -1;            // -1: the preset's
   int occlusion_packet_clusters = -1;  // -1: the preset's
   int ropes = -1;                      // -1: the preset's

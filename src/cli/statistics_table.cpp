@@ -44,6 +44,7 @@ nlohmann::ordered_json configuration(const AcceleratorChoice& choice) {
   c["leaf_block_width"] = kd.leaf_block_width;
   c["binned_above"] = kd.binned_above;
   c["leaf_cluster_size"] = kd.leaf_cluster_size;
+  c["cluster_group_size"] = kd.cluster_group_size;
   c["packet_cluster_width"] = kd.packet_cluster_width;
   c["occlusion_packet_cluster_width"] = kd.occlusion_packet_cluster_width;
   c["cluster_ropes"] = kd.cluster_ropes;
@@ -86,6 +87,7 @@ nlohmann::ordered_json toJson(const RenderReport& r) {
   j["tree_bytes"] = r.tree ? r.tree->bytes() : 0;
   j["leaf_clusters"] = r.tree ? r.tree->leaf_clusters : 0;
   j["cluster_nodes"] = r.tree ? r.tree->cluster_nodes.size() : 0;
+  j["cluster_groups"] = r.tree ? r.tree->clusterGroupCount() : 0;
   return j;
 }
 
@@ -105,8 +107,11 @@ void printTable(const RenderReport& r, std::ostream& out) {
                                 std::to_string(r.tree->max_depth) + ", " + grouped(r.tree->references) +
                                 " references, " + grouped(r.tree->bytes()) + " bytes"});
     if (r.tree->leaf_clusters > 0)
-      rows.push_back({"leaf clusters", grouped(r.tree->leaf_clusters) + " (single rays search " +
-                                           grouped(r.tree->cluster_nodes.size()) + " nodes" +
+      rows.push_back({"leaf clusters", grouped(r.tree->leaf_clusters) + " (" +
+                                           (r.tree->cluster_groups.empty()
+                                                ? ""
+                                                : grouped(r.tree->clusterGroupCount()) + " groups of them; ") +
+                                           "single rays search " + grouped(r.tree->cluster_nodes.size()) + " nodes" +
                                            (r.tree->cluster_ropes.empty() ? ")" : ", with ropes)")});
     rows.push_back({"build time", fixed(r.build_seconds * 1000, 1) + " ms"});
   }

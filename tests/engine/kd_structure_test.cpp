@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <random>
 
@@ -293,15 +294,79 @@ void expectClusterHoldsItsLeaves(const KdTree& tree, const TriangleSoup& soup, L
   }
 }
 
-// Walks the single rays' nodes (from top) beside the tree's (from node,
-// cell given): the same nodes down to the clusters, each standing for a
-// subtree of at most the limit of leaves with triangles, below more.
-void expectClusterNodesFollowTheTree(const KdTree& tree, const TriangleSoup& soup, std::uint32_t top,
-                                     std::uint32_t node, const Bounds3& cell, std::mt19937& random, int& clusters) {
-  const KdNode& t = tree.cluster_nodes.at(top);
+// The subtrees a cluster group at n would hold, with their cells: those
+// with at most the limit of leaves with triangles, below more (a leaf with
+// triangles among them, a cluster of one leaf).
+void clusterRoots(const KdTree& tree, std::uint32_t n, const Bounds3& cell,
+                  std::vector<std::pair<std::uint32_t, Bounds3>>& roots) {
+  const KdNode& node = tree.nodes[n];
+  std::vector<std::pair<TriangleRun, Bounds3>> leaves;
+  leavesWithTriangles(tree, n, cell, leaves);
+  if (leaves.empty()) return;
+  if (node.isLeaf() || leaves.size() <= tree.options.leaf_cluster_size) {
+    roots.push_back({n, cell});
+    return;
+  }
+  const auto [below, above] = cell.halves(node.axis(), node.split);
+  clusterRoots(tree, n + 1, below, roots);
+  clusterRoots(tree, node.aboveChild(), above, roots);
+}
+
+// A group's lanes are the clusters of the subtree it stands for, in
+// depth-first order, each lane's box the bounds of its cluster's leaves'
+// boxes.
+void expectGroupHoldsItsClusters(const KdTree& tree, const TriangleSoup& soup, ClusterGroupRun group,
+                                 const std::vector<std::pair<std::uint32_t, Bounds3>>& roots, std::mt19937& random) {
+  ASSERT_EQ(group.clusters, roots.size());
+  EXPECT_GE(group.clusters, 2u);
+  EXPECT_LE(group.clusters, tree.options.cluster_group_size);
+  for (std::uint32_t k = 0; k < group.clusters; ++k) {
+    const ClusterBoxBlock& block = tree.cluster_groups.at(group.first_block + k / ClusterBoxBlock::kWidth);
+    const std::uint32_t lane = k % ClusterBoxBlock::kWidth;
+    std::vector<std::pair<TriangleRun, Bounds3>> leaves;
+    leavesWithTriangles(tree, roots[k].first, roots[k].second, leaves);
+    const LeafClusterRun cluster = block.runs[lane];
+    expectClusterHoldsItsLeaves(tree, soup, cluster, leaves, random);
+    for (int axis = 0; axis < 3; ++axis) {
+      float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+      for (std::uint32_t leaf = 0; leaf < cluster.leaves; ++leaf) {
+        const LeafBoxBlock& leaf_block = tree.cluster_blocks.at(cluster.first_block + leaf / LeafBoxBlock::kWidth);
+        lo = std::min(lo, leaf_block.lo[axis][leaf % LeafBoxBlock::kWidth]);
+        hi = std::max(hi, leaf_block.hi[axis][leaf % LeafBoxBlock::kWidth]);
+      }
+      EXPECT_EQ(block.lo[axis][lane], lo);
+      EXPECT_EQ(block.hi[axis][lane], hi);
+    }
+  }
+}
+
+// The upper tree's nodes, as single rays or packets walk them.
+struct UpperTree {
+  const std::vector<KdNode>& nodes;
+  unsigned group_limit;  // the cluster groups' (0: none)
+};
+
+// Walks the upper tree (from top) beside the tree's nodes (from node, cell
+// given): the same nodes down to the clusters, each standing for a subtree
+// of at most the limit of leaves with triangles, below more, and with
+// cluster groups, down to the groups, each standing for a subtree of two
+// to the limit of clusters, below more.
+void expectClusterNodesFollowTheTree(const KdTree& tree, const TriangleSoup& soup, const UpperTree& upper,
+                                     std::uint32_t top, std::uint32_t node, const Bounds3& cell,
+                                     std::mt19937& random, int& clusters, int& groups) {
+  const KdNode& t = upper.nodes.at(top);
   const KdNode& n = tree.nodes[node];
   std::vector<std::pair<TriangleRun, Bounds3>> leaves;
   leavesWithTriangles(tree, node, cell, leaves);
+  std::vector<std::pair<std::uint32_t, Bounds3>> roots;
+  clusterRoots(tree, node, cell, roots);
+  if (t.isClusterGroup()) {
+    ++groups;
+    EXPECT_FALSE(n.isLeaf());
+    EXPECT_GT(upper.group_limit, 0u);
+    expectGroupHoldsItsClusters(tree, soup, t.clusterGroup(), roots, random);
+    return;
+  }
   if (t.isCluster()) {
     ++clusters;
     EXPECT_FALSE(n.isLeaf());
@@ -317,33 +382,46 @@ void expectClusterNodesFollowTheTree(const KdTree& tree, const TriangleSoup& sou
     return;
   }
   EXPECT_GT(leaves.size(), tree.options.leaf_cluster_size);  // else a cluster would stand for it
+  // Else a group would stand for it.
+  EXPECT_TRUE(roots.size() < 2 || roots.size() > upper.group_limit);
   const auto [below, above] = cell.halves(n.axis(), n.split);
-  expectClusterNodesFollowTheTree(tree, soup, top + 1, node + 1, below, random, clusters);
-  expectClusterNodesFollowTheTree(tree, soup, t.aboveChild(), n.aboveChild(), above, random, clusters);
+  expectClusterNodesFollowTheTree(tree, soup, upper, top + 1, node + 1, below, random, clusters, groups);
+  expectClusterNodesFollowTheTree(tree, soup, upper, t.aboveChild(), n.aboveChild(), above, random, clusters, groups);
 }
 
-// Leaf clusters leave the tree as it was and give single rays its upper
-// part down to them.
+// Leaf clusters and their groups leave the tree as it was and give single
+// rays its upper part down to them.
 TEST(KdStructure, LeafClustersStandForSmallSubtrees) {
-  int clusters = 0;
+  int clusters = 0, groups = 0;
   std::mt19937 random(5);
   for (const NamedScene& scene : differentialScenes()) {
     for (unsigned limit : {1u, 8u, 32u}) {
-      KdTreeOptions options = quickestOptions(kQuickestLargeScene);
-      options.leaf_cluster_size = limit;
-      SCOPED_TRACE(scene.name + ", " + describe(options));
-      const KdTree tree = buildKdTree(scene.soup, options);
-      options.leaf_cluster_size = 0;
-      options.cluster_ropes = false;  // ropes join the cells above clusters
-      // Packets search clusters only where there are some.
-      options.packet_cluster_width = options.occlusion_packet_cluster_width = 0;
-      const KdTree plain = buildKdTree(scene.soup, options);
-      expectSameTree(tree, plain);
-      EXPECT_TRUE(plain.cluster_nodes.empty() && plain.cluster_blocks.empty());
-      expectClusterNodesFollowTheTree(tree, scene.soup, 0, 0, tree.boxes[0], random, clusters);
+      for (unsigned group_limit : {0u, 2u, 8u, 32u}) {
+        KdTreeOptions options = quickestOptions(kQuickestLargeScene);
+        options.leaf_cluster_size = limit;
+        options.cluster_group_size = group_limit;
+        SCOPED_TRACE(scene.name + ", " + describe(options));
+        const KdTree tree = buildKdTree(scene.soup, options);
+        options.leaf_cluster_size = options.cluster_group_size = 0;
+        options.cluster_ropes = false;  // ropes join the cells above clusters
+        // Packets search clusters only where there are some.
+        options.packet_cluster_width = options.occlusion_packet_cluster_width = 0;
+        const KdTree plain = buildKdTree(scene.soup, options);
+        expectSameTree(tree, plain);
+        EXPECT_TRUE(plain.cluster_nodes.empty() && plain.cluster_blocks.empty() && plain.cluster_groups.empty());
+        expectClusterNodesFollowTheTree(tree, scene.soup, {tree.cluster_nodes, group_limit}, 0, 0, tree.boxes[0],
+                                        random, clusters, groups);
+        // Packets walk the upper tree down to the clusters alone.
+        if (group_limit == 0) EXPECT_TRUE(tree.cluster_groups.empty() && tree.packet_cluster_nodes.empty());
+        int packet_groups = 0;
+        expectClusterNodesFollowTheTree(tree, scene.soup, {tree.packetClusterNodes(), 0}, 0, 0, tree.boxes[0], random,
+                                        clusters, packet_groups);
+        EXPECT_EQ(packet_groups, 0);
+      }
     }
   }
   EXPECT_GT(clusters, 100);
+  EXPECT_GT(groups, 100);
 }
 
 // Whether cell b lies beyond the face (axis, side) of cell and holds all
@@ -429,6 +507,7 @@ TEST(KdStructure, RopesKeepChildrenOfNoWidthInTheirFacesPlane) {
   tree.options = quickestOptions(0);
   tree.options.leaf_block_width = 0;
   tree.options.leaf_cluster_size = 1;
+  tree.options.cluster_group_size = 0;  // a group would stand for the three leaves
   tree.boxes.push_back(Bounds3(Vec3(0, 0, 0), Vec3(10, 10, 10)));
   tree.triangle_indices = {0, 1, 2};
   tree.nodes.resize(5);

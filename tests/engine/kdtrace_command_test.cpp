@@ -134,7 +134,8 @@ TEST_F(KdtraceCommand, BadInputFailsWithOneLineAndNoImage) {
                                 "--occlusion-packet-clusters 4",
                                 "render --occlusion-packet-clusters 2",
                                 "render --accel quickest --leaf-clusters 0 --ropes 1",
-                                "render --ropes 2", "frobnicate"}) {
+                                "render --ropes 2", "render --accel quickest --leaf-clusters 0 --cluster-groups 8",
+                                "render --accel quickest --cluster-groups 33", "frobnicate"}) {
     CommandResult result = run(arguments);
     EXPECT_NE(result.exit_code, 0) << arguments;
     EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1) << result.err;
@@ -298,13 +299,14 @@ struct CourseTeapotCounts {
   long steps_with_clusters, tests_with_clusters, leaves_with_clusters, box_blocks_with_clusters;
   long steps_with_ropes;
   long steps_with_slabs, tests_with_slabs;
+  long steps_with_groups, tests_with_groups, box_blocks_with_groups;
 };
 #if defined(__FMA__)
 constexpr CourseTeapotCounts kCourseTeapot{856576, 659319, 48928, 577999, 658703, 48843,
-                                           198601, 499063, 425202, 654598};
+                                           198601, 499063, 425202, 654598, 327630, 654598, 253651};
 #else
 constexpr CourseTeapotCounts kCourseTeapot{856604, 659386, 48934, 578004, 658770, 48849,
-                                           198604, 499076, 425215, 654665};
+                                           198604, 499076, 425215, 654665, 327633, 654665, 253654};
 #endif
 
 // Leaf clusters take single rays through the course's teapot in a third
@@ -313,7 +315,8 @@ constexpr CourseTeapotCounts kCourseTeapot{856604, 659386, 48934, 578004, 658770
 // whatever the threads, and change only when the tree does.
 TEST_F(KdtraceCommand, LeafClustersTakeSingleRaysInFewerSteps) {
   for (const char* clusters : {"0", "32"}) {
-    CommandResult result = run(std::string("render --accel quickest --test moller-trumbore --diagonal-slabs 0 --ropes 0 --leaf-clusters ") +
+    CommandResult result = run(std::string("render --accel quickest --test moller-trumbore --cluster-groups 0 --diagonal-slabs 0 --ropes 0 "
+                                           "--leaf-clusters ") +
                                clusters + " --threads 2 --stats-json " + clusters + ".json");
     ASSERT_EQ(result.exit_code, 0) << result.err;
   }
@@ -343,7 +346,8 @@ TEST_F(KdtraceCommand, LeafClustersTakeSingleRaysInFewerSteps) {
 // rays. The counts are the same whatever the threads.
 TEST_F(KdtraceCommand, RopesTakeShadowRaysInFewerSteps) {
   for (const char* ropes : {"0", "1"}) {
-    CommandResult result = run(std::string("render --accel quickest --test moller-trumbore --diagonal-slabs 0 --threads 2 --ropes ") +
+    CommandResult result = run(std::string("render --accel quickest --test moller-trumbore --cluster-groups 0 --diagonal-slabs 0 --threads 2 "
+                                           "--ropes ") +
                                ropes + " --stats-json ropes" + ropes + ".json");
     ASSERT_EQ(result.exit_code, 0) << result.err;
   }
@@ -364,7 +368,7 @@ TEST_F(KdtraceCommand, RopesTakeShadowRaysInFewerSteps) {
 // tests and leaves. The counts are the same whatever the threads.
 TEST_F(KdtraceCommand, DiagonalSlabsTakePrimaryRaysInFewerSteps) {
   for (const char* slabs : {"0", "1"}) {
-    CommandResult result = run(std::string("render --accel quickest --test moller-trumbore --threads 2 --diagonal-slabs ") +
+    CommandResult result = run(std::string("render --accel quickest --test moller-trumbore --cluster-groups 0 --threads 2 --diagonal-slabs ") +
                                slabs + " --stats-json slabs" + slabs + ".json");
     ASSERT_EQ(result.exit_code, 0) << result.err;
   }
@@ -384,6 +388,30 @@ TEST_F(KdtraceCommand, DiagonalSlabsTakePrimaryRaysInFewerSteps) {
   EXPECT_EQ(without["intersection_tests"], kCourseTeapot.tests_with_clusters);
   EXPECT_EQ(with["intersection_tests"], kCourseTeapot.tests_with_slabs);
   EXPECT_LT(with["leaves_visited"], without["leaves_visited"]);
+}
+
+// Cluster groups (the quickest preset's) take single rays through the
+// course's teapot in a quarter fewer steps (a block of eight clusters'
+// boxes counts as one) to the same answers. The counts are the same
+// whatever the threads.
+TEST_F(KdtraceCommand, ClusterGroupsTakeSingleRaysInFewerSteps) {
+  for (const char* groups : {"0", "16"}) {
+    CommandResult result = run(std::string("render --accel quickest --test moller-trumbore --threads 2 --cluster-groups ") +
+                               groups + " --stats-json groups" + groups + ".json");
+    ASSERT_EQ(result.exit_code, 0) << result.err;
+  }
+  const nlohmann::json without = json("groups0.json"), with = json("groups16.json");
+  EXPECT_EQ(with["accelerator"]["cluster_group_size"], 16);
+  EXPECT_EQ(without["accelerator"]["cluster_group_size"], 0);
+  for (const char* key : {"hits", "occluded", "nodes", "leaf_clusters"}) EXPECT_EQ(with[key], without[key]) << key;
+  EXPECT_EQ(without["cluster_groups"], 0);
+  EXPECT_GT(with["cluster_groups"], 2);
+  EXPECT_LT(with["cluster_nodes"], without["cluster_nodes"]);
+  EXPECT_EQ(without["traversal_steps"], kCourseTeapot.steps_with_slabs);
+  EXPECT_EQ(with["traversal_steps"], kCourseTeapot.steps_with_groups);
+  EXPECT_EQ(without["intersection_tests"], kCourseTeapot.tests_with_slabs);
+  EXPECT_EQ(with["intersection_tests"], kCourseTeapot.tests_with_groups);
+  EXPECT_EQ(with["cluster_box_blocks"], kCourseTeapot.box_blocks_with_groups);
 }
 
 // From 2^19 triangles the bench's tree costs a block's test at half a step,
@@ -594,7 +622,8 @@ TEST_F(KdtraceCommand, HelpDocumentsEveryOption) {
                              "--leaf-size", "--max-depth", "--traversal-cost", "--intersection-cost", "--empty-bonus",
                              "--camera", "--test", "--out", "--stats-json", "--repeat", "--heatmap", "--tess",
                              "--termination-factor", "--extra-depth", "--leaf-blocks", "--binned-above",
-                             "--leaf-clusters", "--packet-clusters", "--occlusion-packet-clusters", "--ropes"})
+                             "--leaf-clusters", "--cluster-groups", "--packet-clusters", "--occlusion-packet-clusters",
+                             "--ropes"})
     EXPECT_NE(result.out.find(option), std::string::npos) << option;
 }
 

@@ -52,7 +52,9 @@ std::vector<AcceleratorChoice> ladder() {
   quickest.diagonal_slabs = true;
   add("+ diagonal slabs", quickest);
   quickest.origin_weight = 0.5f;
-  add("+ origin weight (the bench's tree)", quickest);
+  add("+ origin weight", quickest);
+  quickest.cluster_group_size = 16;
+  add("+ cluster groups (the bench's tree)", quickest);
   return choices;
 }
 
@@ -130,12 +132,15 @@ TEST(Render, TheLaddersLastRungIsTheBenchsTree) {
 // Weighing the shadow rays that start on the surface (the quickest
 // preset's origin weight) gives the course's teapot a tree whose shadow
 // rays make a tenth fewer tests or more, to the same answers; the primary
-// rays' tests fall too, in about as many steps.
+// rays' tests fall too, in about as many steps. (On the ladder's rung of
+// the weight, before the cluster groups: with them the weighted tree takes
+// 5 % more steps than the plain one on this image, and 0.98 of its time.)
 TEST(Render, OriginWeightCutsTheShadowRaysTests) {
   const Mesh mesh = makeTeapot();
   const TriangleSoup soup(mesh);
   KdTreeOptions options = quickestOptions(soup.size());
   ASSERT_EQ(options.origin_weight, 0.5f);
+  options.cluster_group_size = 0;
   const Accelerator weighted = makeAccelerator(soup, {"weighted", options});
   options.origin_weight = 0;
   const Accelerator plain = makeAccelerator(soup, {"plain", options});

@@ -81,6 +81,10 @@ std::vector<KdTreeOptions> allKdVariants() {
   single_leaf_clusters.packet_cluster_width = 4;
   single_leaf_clusters.cluster_ropes = true;
   variants.push_back(single_leaf_clusters);
+  // Cluster groups of two, over those clusters of one leaf with ropes and
+  // packets of four searching them.
+  single_leaf_clusters.cluster_group_size = 2;
+  variants.push_back(single_leaf_clusters);
   // The face diagonals' slabs (the bench's trees above have them, over
   // cells) over tight boxes, under fast.
   KdTreeOptions tight_slabs = fastOptions();
@@ -103,6 +107,7 @@ std::string describe(const KdTreeOptions& o) {
   if (o.leaf_block_width > 0) name += "/leaf blocks of " + std::to_string(o.leaf_block_width);
   if (o.binned_above > 0) name += "/binned above " + std::to_string(o.binned_above);
   if (o.leaf_cluster_size > 0) name += "/leaf clusters of " + std::to_string(o.leaf_cluster_size);
+  if (o.cluster_group_size > 0) name += "/cluster groups of " + std::to_string(o.cluster_group_size);
   if (o.packet_cluster_width > 0) name += "/packets of " + std::to_string(o.packet_cluster_width) + " search clusters";
   if (o.occlusion_packet_cluster_width > 0)
     name += "/any-hit packets of " + std::to_string(o.occlusion_packet_cluster_width) + " search clusters";

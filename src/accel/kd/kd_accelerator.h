@@ -65,8 +65,9 @@ public:
                      float& t_max, bool& found, Hit& nearest, QueryContext<Counting>& context) const {
     context.mailbox.nextRay();
     Search<Test> search{Test::prepare(ray), t_max, found};
-    const bool answered =
-        visitCluster<Test, AnyHit>(cluster, AxisRay(ray, inverse_direction), search, nearest, context);
+    const AxisRay axis_ray(ray, inverse_direction);
+    const ClusterRay cluster_ray(axis_ray.origin, axis_ray.inverse_direction, axis_ray.above_first);
+    const bool answered = visitCluster<Test, AnyHit>(cluster, cluster_ray, search, nearest, context);
     t_max = search.t_max;
     found = search.found;
     return answered;
@@ -264,8 +265,8 @@ private:
       if (reached_leaf) {
         const KdNode& leaf = nodes[current.node];
         const float t_before = search.t_max;
-        if (!Tight && clustered && leaf.isCluster()) {
-          if (visitCluster<Test, AnyHit>(leaf.cluster(), axis_ray, search, nearest, context)) return true;
+        if (!Tight && clustered && leaf.holdsClusters()) {
+          if (visitClusters<Test, AnyHit>(leaf, axis_ray, search, nearest, context)) return true;
         } else if (!leaf.isEmptyLeaf()) {
           // (An empty leaf is reached only where a walk begins: the scene's
           // root, or a cell a rope leads to.)
@@ -346,36 +347,68 @@ private:
     return t_exit;
   }
 
-  // A leaf cluster: its leaves whose boxes the ray meets, nearest first
-  // (an any-hit query's in their order, below), until the next begins
-  // beyond the nearest hit so far (a hit found in one leaf can lie beyond a
-  // later one's entry, so each is checked). Each block of eight boxes
-  // tested counts as a step. True when an any-hit query is answered.
+  // A leaf cluster or a cluster group. True when an any-hit query is
+  // answered.
   template <typename Test, bool AnyHit, bool Counting>
-  bool visitCluster(LeafClusterRun cluster, const AxisRay& axis_ray, Search<Test>& search, Hit& nearest,
-                    QueryContext<Counting>& context) const {
-    constexpr std::uint32_t kWidth = LeafBoxBlock::kWidth;
+  bool visitClusters(const KdNode& leaf, const AxisRay& axis_ray, Search<Test>& search, Hit& nearest,
+                     QueryContext<Counting>& context) const {
     const ClusterRay ray(axis_ray.origin, axis_ray.inverse_direction, axis_ray.above_first);
-    const LeafBoxBlock* const blocks = tree_.cluster_blocks.data() + cluster.first_block;
-    const Lanes8 t_max = Lanes8::broadcast(search.t_max * kClusterSlack);
+    if (leaf.isClusterGroup()) return visitClusterGroup<Test, AnyHit>(leaf.clusterGroup(), ray, search, nearest, context);
+    return visitCluster<Test, AnyHit>(leaf.cluster(), ray, search, nearest, context);
+  }
+
+  // A cluster group: its clusters whose boxes the ray meets, nearest first
+  // (visitBoxes). A cluster's box bounds its leaves' boxes, and the slab
+  // test's roundings keep the order: a ray meeting a leaf's box meets its
+  // cluster's, entering it no later.
+  template <typename Test, bool AnyHit, bool Counting>
+  bool visitClusterGroup(ClusterGroupRun group, const ClusterRay& ray, Search<Test>& search, Hit& nearest,
+                         QueryContext<Counting>& context) const {
+    return visitBoxes<AnyHit>(tree_.cluster_groups.data() + group.first_block, group.clusters, ray, search.t_max,
+                              context.counter, [&](LeafClusterRun cluster) {
+                                return visitCluster<Test, AnyHit>(cluster, ray, search, nearest, context);
+                              });
+  }
+
+  // A leaf cluster: its leaves whose boxes the ray meets, nearest first
+  // (visitBoxes).
+  template <typename Test, bool AnyHit, bool Counting>
+  bool visitCluster(LeafClusterRun cluster, const ClusterRay& ray, Search<Test>& search, Hit& nearest,
+                    QueryContext<Counting>& context) const {
+    return visitBoxes<AnyHit>(tree_.cluster_blocks.data() + cluster.first_block, cluster.leaves, ray, search.t_max,
+                              context.counter, [&](TriangleRun run) {
+                                context.counter.leaf();
+                                return testLeaf<Test, AnyHit>(run, search, nearest, context);
+                              });
+  }
+
+  // The first count boxes (at most 32) of blocks from `blocks` on that the
+  // ray meets, nearest first, each box's run given to visit, until the
+  // next begins beyond the nearest hit so far, t_max (a hit found in one
+  // box can lie beyond a later one's entry, so each is checked). An
+  // any-hit query takes the boxes in their order: it ends at any hit, and
+  // its t_max never shrinks, so that neither the order nor the check of
+  // each entry could spare it a box. Each block tested counts as a step.
+  // True when visit answers an any-hit query.
+  template <bool AnyHit, typename Block, typename Counter, typename Visit>
+  [[gnu::always_inline]] static bool visitBoxes(const Block* blocks, std::uint32_t count, const ClusterRay& ray,
+                                                const float& t_max, Counter& counter, Visit&& visit) {
+    constexpr std::uint32_t kWidth = Block::kWidth;
+    const Lanes8 t_limit = Lanes8::broadcast(t_max * kClusterSlack);
     alignas(32) float t_enter[32];
     std::uint32_t met = 0;
-    for (std::uint32_t b = 0; b * kWidth < cluster.leaves; ++b) {
-      context.counter.boxBlock();
+    for (std::uint32_t b = 0; b * kWidth < count; ++b) {
+      counter.boxBlock();
       Lanes8 t;
-      met |= static_cast<std::uint32_t>(blocks[b].intersect(ray, t_max, t)) << (kWidth * b);
+      met |= static_cast<std::uint32_t>(blocks[b].intersect(ray, t_limit, t)) << (kWidth * b);
       if (!AnyHit) t.store(t_enter + kWidth * b);
     }
-    if (cluster.leaves < 32) met &= (1u << cluster.leaves) - 1;
+    if (count < 32) met &= (1u << count) - 1;
     while (met != 0) {
-      // An any-hit query takes the leaves in their order: it ends at any
-      // hit, and its t_max never shrinks, so that neither the order nor the
-      // check of each entry could spare it a leaf.
       const std::uint32_t k = AnyHit ? static_cast<std::uint32_t>(__builtin_ctz(met)) : firstEntered(met, t_enter);
-      if (!AnyHit && t_enter[k] > search.t_max * kClusterSlack) return false;
+      if (!AnyHit && t_enter[k] > t_max * kClusterSlack) return false;
       met &= ~(1u << k);
-      context.counter.leaf();
-      if (testLeaf<Test, AnyHit>(blocks[k / kWidth].runs[k % kWidth], search, nearest, context)) return true;
+      if (visit(blocks[k / kWidth].runs[k % kWidth])) return true;
     }
     return false;
   }

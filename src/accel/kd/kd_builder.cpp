@@ -16,6 +16,11 @@ void checkLeafOptions(const KdTreeOptions& options) {
   if (options.leaf_cluster_size > 32)
     throw std::invalid_argument("leaf clusters hold at most 32 leaves, not " +
                                 std::to_string(options.leaf_cluster_size));
+  if (options.cluster_group_size > 32)
+    throw std::invalid_argument("cluster groups hold at most 32 leaf clusters, not " +
+                                std::to_string(options.cluster_group_size));
+  if (options.cluster_group_size > 0 && options.leaf_cluster_size == 0)
+    throw std::invalid_argument("cluster groups group leaf clusters: a tree with them (leaf clusters of 1 to 32)");
   const bool cells_in_order = options.traversal == Traversal::ordered && options.bounds == ChildBounds::cell &&
                               options.straddle != StraddlePolicy::node;
   if (options.leaf_cluster_size > 0 && !cells_in_order)

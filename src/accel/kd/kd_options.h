@@ -80,6 +80,12 @@ struct KdTreeOptions {
   // straddlers in the children. 0: none.
   unsigned leaf_cluster_size = 0;
 
+  // Up to 32, with leaf clusters: the subtrees of the single rays' nodes
+  // holding from two to this many clusters become cluster groups
+  // (leaf_cluster.h), searched by their clusters' boxes, eight to a block,
+  // rather than by their splits and the empty cells between them. 0: none.
+  unsigned cluster_group_size = 0;
+
   // 4 or 8, with leaf clusters: nearest-hit packets of at most this many
   // rays walk the single rays' nodes, the tree's upper part, and search
   // each cluster they reach ray by ray, as single rays do, rather than

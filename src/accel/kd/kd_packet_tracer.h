@@ -156,7 +156,7 @@ private:
     const unsigned cluster_width =
         AnyHit ? tree_.options.occlusion_packet_cluster_width : tree_.options.packet_cluster_width;
     const bool search_clusters = kWidth <= static_cast<int>(cluster_width);
-    const KdNode* const nodes = search_clusters ? tree_.cluster_nodes.data() : tree_.nodes.data();
+    const KdNode* const nodes = search_clusters ? tree_.packetClusterNodes().data() : tree_.nodes.data();
     const TriangleRun* const inner_lists = tree_.inner_lists.empty() ? nullptr : tree_.inner_lists.data();
     while (true) {
       // Lanes still looking here: a non-empty interval not beyond their hit.

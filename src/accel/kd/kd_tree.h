@@ -13,25 +13,22 @@
 #include "geometry/diagonal_slabs.h"
 #include "geometry/triangle_block.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
 namespace kdtrace {
 
-// A leaf cluster's boxes: cluster_blocks[first_block, ...), the first
-// `leaves` lanes of them.
-struct LeafClusterRun {
-  std::uint32_t first_block = 0;
-  std::uint32_t leaves = 0;
-};
-
 // Eight bytes: the split (inner nodes) or the first reference (leaves), and
 // the axis (3: leaf) with the above child (inner) or the count (leaves).
 // A leaf cluster (in a tree's cluster_nodes) is a leaf whose count has
-// kClusterFlag set: its first block and its number of leaves.
+// kClusterFlag set: its first block and its number of leaves; a cluster
+// group one whose count has kGroupFlag set: its first block of the
+// clusters' boxes and its number of clusters.
 struct KdNode {
   static constexpr std::uint32_t kLeafTag = 3;
   static constexpr std::uint32_t kClusterFlag = 1u << 29;
+  static constexpr std::uint32_t kGroupFlag = 1u << 28;
 
   union {
     float split;
@@ -49,6 +46,11 @@ struct KdNode {
   TriangleRun leafTriangles() const { return {first, bits >> 2}; }
   bool isCluster() const { return isLeaf() && ((bits >> 2) & kClusterFlag) != 0; }
   LeafClusterRun cluster() const { return {first, (bits >> 2) & ~kClusterFlag}; }
+  // A leaf cluster or a cluster group: the single rays' nodes' leaves
+  // searched by boxes.
+  bool holdsClusters() const { return isLeaf() && ((bits >> 2) & (kClusterFlag | kGroupFlag)) != 0; }
+  bool isClusterGroup() const { return isLeaf() && ((bits >> 2) & kGroupFlag) != 0; }
+  ClusterGroupRun clusterGroup() const { return {first, (bits >> 2) & ~kGroupFlag}; }
 
   void makeLeaf(TriangleRun run) {
     first = run.first;
@@ -57,6 +59,10 @@ struct KdNode {
   void makeCluster(LeafClusterRun run) {
     first = run.first_block;
     bits = ((run.leaves | kClusterFlag) << 2) | kLeafTag;
+  }
+  void makeClusterGroup(ClusterGroupRun run) {
+    first = run.first_block;
+    bits = ((run.clusters | kGroupFlag) << 2) | kLeafTag;
   }
   void makeInner(int axis, float position, std::uint32_t above_child) {
     split = position;
@@ -94,6 +100,13 @@ struct KdTree {
   // and the clusters' boxes, each cluster's in consecutive blocks.
   std::vector<KdNode> cluster_nodes;
   std::vector<LeafBoxBlock> cluster_blocks;
+  // With cluster groups (KdTreeOptions::cluster_group_size): the groups'
+  // boxes, each group's in consecutive blocks, and the upper tree as packets walk it,
+  // down to the clusters without groups. (A packet's rays search the
+  // clusters they reach one by one; stopping at the groups, they would part
+  // sooner: packets of four took 1.02 to 1.07 times the time.)
+  std::vector<ClusterBoxBlock> cluster_groups;
+  std::vector<KdNode> packet_cluster_nodes;
   // With ropes (KdTreeOptions::cluster_ropes): for each of cluster_nodes,
   // its cell and the nodes beyond its faces.
   std::vector<NodeRopes> cluster_ropes;
@@ -112,6 +125,17 @@ struct KdTree {
     return inner_lists.empty() ? TriangleRun{} : inner_lists[index];
   }
 
+  // How many cluster groups the single rays' nodes have.
+  std::size_t clusterGroupCount() const {
+    return static_cast<std::size_t>(std::count_if(cluster_nodes.begin(), cluster_nodes.end(),
+                                                  [](const KdNode& n) { return n.isClusterGroup(); }));
+  }
+
+  // The nodes packets walk to search the clusters ray by ray.
+  const std::vector<KdNode>& packetClusterNodes() const {
+    return packet_cluster_nodes.empty() ? cluster_nodes : packet_cluster_nodes;
+  }
+
   const LeafBlocks<TriangleBlock4>& leafBlocks(Lanes4) const { return blocks4; }
   const LeafBlocks<TriangleBlock8>& leafBlocks(Lanes8) const { return blocks8; }
 
@@ -120,6 +144,7 @@ struct KdTree {
            boxes.size() * sizeof(Bounds3) + triangle_indices.size() * sizeof(std::uint32_t) +
            blocks4.size() * sizeof(TriangleBlock4) + blocks8.size() * sizeof(TriangleBlock8) +
            cluster_nodes.size() * sizeof(KdNode) + cluster_blocks.size() * sizeof(LeafBoxBlock) +
+           cluster_groups.size() * sizeof(ClusterBoxBlock) + packet_cluster_nodes.size() * sizeof(KdNode) +
            cluster_ropes.size() * sizeof(NodeRopes);
   }
 };

@@ -9,6 +9,13 @@
 // every point where a ray meets one of them there, so a ray that misses
 // the box cannot hit the leaf's triangles within the cell, and a hit
 // outside the cell is found in the leaf that holds it.
+//
+// Cluster groups (KdTreeOptions::cluster_group_size) do the same one level
+// up: the clusters of a small subtree above them, kept as their boxes (each
+// the bounds of its leaves' boxes) in blocks, in place of the splits
+// between them. A ray that passes near the surface without meeting it
+// tests one block there instead of stepping through the empty cells the
+// upper tree's splits cut off around the clusters.
 
 #include "accel/kd/triangle_run.h"
 #include "geometry/simd_lanes.h"
@@ -39,19 +46,36 @@ struct ClusterRay {
   }
 };
 
-// Eight leaves' boxes, component by component, with their runs. Lanes past
-// a cluster's last leaf are zero; the cluster's leaf count masks them off.
-struct alignas(32) LeafBoxBlock {
-  static constexpr int kWidth = 8;
-  float lo[3][kWidth], hi[3][kWidth];  // [axis][leaf]
-  TriangleRun runs[kWidth];
+// A leaf cluster's boxes: KdTree::cluster_blocks[first_block, ...), the
+// first `leaves` lanes of them.
+struct LeafClusterRun {
+  std::uint32_t first_block = 0;
+  std::uint32_t leaves = 0;
+};
 
-  // The leaves (a bit each) whose boxes the ray meets within [0, t_max],
-  // and the parameter where it enters each. Each axis's near side is the
-  // one the direction's sign says. A zero direction component makes the
-  // sides' parameters infinite, or NaN for a ray in a side's plane: max
-  // and min return their second operand for NaN, so that such a side then
-  // leaves the interval as it was (the ray runs along the box's face).
+// A cluster group's clusters' boxes: KdTree::cluster_groups[first_block,
+// ...), the first `clusters` lanes of them.
+struct ClusterGroupRun {
+  std::uint32_t first_block = 0;
+  std::uint32_t clusters = 0;
+};
+
+// Eight boxes, component by component, with what each bounds: a leaf's
+// triangles (LeafBoxBlock) or a leaf cluster (ClusterBoxBlock, a cluster
+// group's). Lanes past the last box are zero; the count of boxes masks them
+// off.
+template <typename Run>
+struct alignas(32) BoxBlock {
+  static constexpr int kWidth = 8;
+  float lo[3][kWidth], hi[3][kWidth];  // [axis][box]
+  Run runs[kWidth];
+
+  // The boxes (a bit each) the ray meets within [0, t_max], and the
+  // parameter where it enters each. Each axis's near side is the one the
+  // direction's sign says. A zero direction component makes the sides'
+  // parameters infinite, or NaN for a ray in a side's plane: max and min
+  // return their second operand for NaN, so that such a side then leaves
+  // the interval as it was (the ray runs along the box's face).
   int intersect(const ClusterRay& ray, Lanes8 t_max, Lanes8& t_enter) const {
     Lanes8 t_exit = t_max;
     t_enter = Lanes8::zero();
@@ -66,7 +90,9 @@ struct alignas(32) LeafBoxBlock {
     return lessEqual(t_enter, t_exit).mask();
   }
 };
-static_assert(sizeof(LeafBoxBlock) == 256, "a block is four cache lines");
+using LeafBoxBlock = BoxBlock<TriangleRun>;
+using ClusterBoxBlock = BoxBlock<LeafClusterRun>;
+static_assert(sizeof(LeafBoxBlock) == 256 && sizeof(ClusterBoxBlock) == 256, "a block is four cache lines");
 
 // Of the leaves in met (a bit each), the one the ray enters first (the
 // lowest of equals).

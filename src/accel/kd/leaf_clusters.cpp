@@ -1,14 +1,18 @@
 // Leaf clusters (leaf_cluster.h) made from a built tree: the tree's upper
 // part written again in depth-first order for single rays, each subtree
 // with at most leaf_cluster_size leaves holding triangles (below a larger
-// one) written as one node naming its leaves' boxes. The tree's own nodes
-// stay as they were, for packets (whose rays the boxes would part) and
-// everything else.
+// one) written as one node naming its leaves' boxes; with cluster groups,
+// each subtree above them holding two to cluster_group_size clusters
+// (below a larger one) as one node naming their boxes, a leaf of the upper
+// tree that holds triangles counting as a cluster of one leaf there. The
+// tree's own nodes stay as they were, for packets (whose rays the boxes
+// would part) and everything else.
 
 #include "accel/kd/kd_build_support.h"
 #include "geometry/corner_registers.h"
 
 #include <algorithm>
+#include <limits>
 
 namespace kdtrace {
 namespace {
@@ -20,25 +24,33 @@ constexpr std::size_t kBoxesPerThread = 4096;
 class LeafClusterWriter {
 public:
   LeafClusterWriter(const KdTree& tree, const TriangleSoup& soup)
-      : tree_(tree), soup_(soup), limit_(tree.options.leaf_cluster_size), leaves_(tree.nodes.size()) {
+      : tree_(tree), soup_(soup), limit_(tree.options.leaf_cluster_size),
+        leaves_(tree.nodes.size()), clusters_(tree.nodes.size()), made_(tree.nodes.size()) {
     countLeaves(0);
+    countClusters(0);
   }
 
-  // Writes node's subtree, whose cell is given, from nodes.size() on.
-  void write(std::uint32_t node, const Bounds3& cell) {
+  // Writes node's subtree, whose cell is given, to the end of out, with
+  // cluster groups of two to group_limit clusters (0: none). A cluster
+  // written before is named again, not made anew.
+  void write(std::uint32_t node, const Bounds3& cell, std::uint32_t group_limit, std::vector<KdNode>& out) {
     const KdNode source = tree_.nodes[node];
-    const std::size_t index = nodes.size();
-    nodes.push_back(source);
+    const std::size_t index = out.size();
+    out.push_back(source);
     if (source.isLeaf()) return;
-    if (leaves_[node] > 0 && leaves_[node] <= limit_) {
-      nodes[index].makeCluster(addCluster(node, cell));
+    if (formsCluster(node)) {
+      out[index].makeCluster(clusterOf(node, cell));
+      return;
+    }
+    if (clusters_[node] >= 2 && clusters_[node] <= group_limit) {
+      out[index].makeClusterGroup(addGroup(node, cell));
       return;
     }
     const auto [below, above] = cell.halves(source.axis(), source.split);
-    write(node + 1, below);
-    const auto above_index = static_cast<std::uint32_t>(nodes.size());
-    write(source.aboveChild(), above);
-    nodes[index].makeInner(source.axis(), source.split, above_index);
+    write(node + 1, below, group_limit, out);
+    const auto above_index = static_cast<std::uint32_t>(out.size());
+    write(source.aboveChild(), above, group_limit, out);
+    out[index].makeInner(source.axis(), source.split, above_index);
   }
 
   // The lanes' boxes, left for the build's threads: the triangles' bounds
@@ -56,8 +68,30 @@ public:
     });
   }
 
-  std::vector<KdNode> nodes;
+  // Each group's clusters' boxes: the bounds of their leaves' boxes (once
+  // fillBoxes has filled those).
+  void fillGroupBoxes() {
+    constexpr std::uint32_t kWidth = LeafBoxBlock::kWidth;
+    for (const std::uint32_t lane : pending_clusters_) {
+      ClusterBoxBlock& group = groups[lane / kWidth];
+      const LeafClusterRun run = group.runs[lane % kWidth];
+      for (int axis = 0; axis < 3; ++axis) {
+        float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+        for (std::uint32_t leaf = run.first_block * kWidth; leaf < run.first_block * kWidth + run.leaves; ++leaf) {
+          lo = std::min(lo, blocks[leaf / kWidth].lo[axis][leaf % kWidth]);
+          hi = std::max(hi, blocks[leaf / kWidth].hi[axis][leaf % kWidth]);
+        }
+        group.lo[axis][lane % kWidth] = lo;
+        group.hi[axis][lane % kWidth] = hi;
+      }
+    }
+  }
+
+  std::size_t clusterCount() const { return cluster_count_; }
+
+  std::vector<KdNode> nodes, packet_nodes;
   std::vector<LeafBoxBlock> blocks;
+  std::vector<ClusterBoxBlock> groups;
 
 private:
   // A lane (counted over all blocks) whose box is still to be filled.
@@ -90,35 +124,83 @@ private:
     return leaves_[node] = countLeaves(node + 1) + countLeaves(n.aboveChild());
   }
 
-  LeafClusterRun addCluster(std::uint32_t node, const Bounds3& cell) {
-    const LeafClusterRun run{static_cast<std::uint32_t>(blocks.size()), leaves_[node]};
-    blocks.resize(blocks.size() + (run.leaves + LeafBoxBlock::kWidth - 1) / LeafBoxBlock::kWidth);
-    std::uint32_t lane = run.first_block * LeafBoxBlock::kWidth;
-    addLeaves(node, cell, lane);
+  // An inner node whose subtree becomes a cluster.
+  bool formsCluster(std::uint32_t node) const {
+    return !tree_.nodes[node].isLeaf() && leaves_[node] > 0 && leaves_[node] <= limit_;
+  }
+
+  // The clusters a group of the node's subtree would hold: its subtrees
+  // that form clusters and its upper leaves with triangles.
+  std::uint32_t countClusters(std::uint32_t node) {
+    const KdNode& n = tree_.nodes[node];
+    if (n.isLeaf() || formsCluster(node)) return clusters_[node] = leaves_[node] > 0 ? 1 : 0;
+    return clusters_[node] = countClusters(node + 1) + countClusters(n.aboveChild());
+  }
+
+  // Room for this many more boxes, in whole blocks at the end of blocks;
+  // the first new block's index.
+  template <typename Block>
+  static std::uint32_t appendBlocks(std::vector<Block>& blocks, std::uint32_t boxes) {
+    const auto first = static_cast<std::uint32_t>(blocks.size());
+    blocks.resize(blocks.size() + (boxes + Block::kWidth - 1) / Block::kWidth);
+    return first;
+  }
+
+  // The group's lanes: the subtree's clusters, in depth-first order.
+  ClusterGroupRun addGroup(std::uint32_t node, const Bounds3& cell) {
+    const ClusterGroupRun run{appendBlocks(groups, clusters_[node]), clusters_[node]};
+    std::uint32_t lane = run.first_block * ClusterBoxBlock::kWidth;
+    const auto holds_a_cluster = [&](std::uint32_t n) { return tree_.nodes[n].isLeaf() || formsCluster(n); };
+    forEachTop(node, cell, holds_a_cluster, [&](std::uint32_t n, const Bounds3& n_cell) {
+      if (leaves_[n] == 0) return;
+      groups[lane / ClusterBoxBlock::kWidth].runs[lane % ClusterBoxBlock::kWidth] = clusterOf(n, n_cell);
+      pending_clusters_.push_back(lane++);
+    });
     return run;
   }
 
-  // The subtree's leaves with triangles, in depth-first order, from lane
-  // on (counted over all blocks).
-  void addLeaves(std::uint32_t node, const Bounds3& cell, std::uint32_t& lane) {
+  // The cluster of the node's subtree, made on first call.
+  LeafClusterRun clusterOf(std::uint32_t node, const Bounds3& cell) {
+    if (made_[node].leaves == 0) made_[node] = addCluster(node, cell);
+    return made_[node];
+  }
+
+  // The cluster's lanes: the subtree's leaves with triangles, in
+  // depth-first order.
+  LeafClusterRun addCluster(std::uint32_t node, const Bounds3& cell) {
+    ++cluster_count_;
+    const LeafClusterRun run{appendBlocks(blocks, leaves_[node]), leaves_[node]};
+    std::uint32_t lane = run.first_block * LeafBoxBlock::kWidth;
+    const auto is_leaf = [&](std::uint32_t n) { return tree_.nodes[n].isLeaf(); };
+    forEachTop(node, cell, is_leaf, [&](std::uint32_t n, const Bounds3& n_cell) {
+      if (tree_.nodes[n].isEmptyLeaf()) return;
+      const TriangleRun leaf = tree_.nodes[n].leafTriangles();
+      blocks[lane / LeafBoxBlock::kWidth].runs[lane % LeafBoxBlock::kWidth] = leaf;
+      pending_.push_back({lane++, leaf, n_cell});
+    });
+    return run;
+  }
+
+  // The subtree's topmost nodes for which is_top holds (a leaf must), in
+  // depth-first order, each given to take with its cell.
+  template <typename IsTop, typename Take>
+  void forEachTop(std::uint32_t node, const Bounds3& cell, const IsTop& is_top, const Take& take) const {
+    if (is_top(node)) return take(node, cell);
     const KdNode& n = tree_.nodes[node];
-    if (n.isLeaf()) {
-      if (n.isEmptyLeaf()) return;
-      const TriangleRun run = n.leafTriangles();
-      blocks[lane / LeafBoxBlock::kWidth].runs[lane % LeafBoxBlock::kWidth] = run;
-      pending_.push_back({lane++, run, cell});
-      return;
-    }
     const auto [below, above] = cell.halves(n.axis(), n.split);
-    addLeaves(node + 1, below, lane);
-    addLeaves(n.aboveChild(), above, lane);
+    forEachTop(node + 1, below, is_top, take);
+    forEachTop(n.aboveChild(), above, is_top, take);
   }
 
   const KdTree& tree_;
   const TriangleSoup& soup_;
   const std::uint32_t limit_;
-  std::vector<std::uint32_t> leaves_;  // each node's leaves with triangles
+  std::vector<std::uint32_t> leaves_;    // each node's leaves with triangles
+  std::vector<std::uint32_t> clusters_;  // each node's clusters, as countClusters counts them
+  std::vector<LeafClusterRun> made_;     // each node's cluster, once made (none: no leaves)
   std::vector<PendingBox> pending_;
+  std::vector<std::uint32_t> pending_clusters_;  // the groups' lanes whose boxes are still to be filled
+  std::size_t cluster_count_ = 0;
 };
 
 }  // namespace
@@ -126,12 +208,15 @@ private:
 void addLeafClusters(KdTree& tree, const TriangleSoup& soup) {
   if (tree.options.leaf_cluster_size == 0 || tree.nodes.empty()) return;
   LeafClusterWriter writer(tree, soup);
-  writer.write(0, tree.boxes[0]);
+  writer.write(0, tree.boxes[0], tree.options.cluster_group_size, writer.nodes);
+  if (tree.options.cluster_group_size > 0) writer.write(0, tree.boxes[0], 0, writer.packet_nodes);
   writer.fillBoxes();
+  writer.fillGroupBoxes();
   tree.cluster_nodes = std::move(writer.nodes);
-  tree.leaf_clusters = static_cast<std::size_t>(
-      std::count_if(tree.cluster_nodes.begin(), tree.cluster_nodes.end(), [](const KdNode& n) { return n.isCluster(); }));
+  tree.packet_cluster_nodes = std::move(writer.packet_nodes);
+  tree.leaf_clusters = writer.clusterCount();
   tree.cluster_blocks = std::move(writer.blocks);
+  tree.cluster_groups = std::move(writer.groups);
 }
 
 }  // namespace kdtrace
