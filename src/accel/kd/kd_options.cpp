@@ -92,10 +92,10 @@ KdTreeOptions quickestOptions(std::size_t triangles) {
   options.origin_weight = 0.5f;
   options.binned_above = 1024;
   options.leaf_cluster_size = 32;
-  // Groups of up to 16 clusters: single rays 0.91 to 0.93 of the time on
-  // the 1.6 M teapot and the dragon, 0.96 to 0.97 on the 100k teapot and
-  // 0.93 to 0.99 on the course's (an AMD EPYC, Zen 3; groups of 8 gained
-  // less, of 24 and 32 as much).
+  // Groups of up to 16 clusters: single rays 0.91 to 0.92 of the time on
+  // the 1.6 M teapot, 0.93 to 0.95 on the dragon, 0.94 to 0.98 on the 100k
+  // teapot and 0.93 to 0.99 on the course's (an AMD EPYC, Zen 3; groups of
+  // 8 gained less, of 24 and 32 as much).
   options.cluster_group_size = 16;
   options.packet_cluster_width = triangles >= kQuickestClusterPackets8          ? 8
                                  : triangles >= kQuickestClusterNearestPackets4 ? 4
