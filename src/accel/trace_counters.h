@@ -12,9 +12,9 @@ struct TraceCounts {
   std::uint64_t intersections_found = 0;  // tests that reported a hit
   std::uint64_t traversal_steps = 0;      // inner nodes visited, box blocks tested, ropes followed
   std::uint64_t leaves_visited = 0;       // leaves visited
-  // Of the steps: the blocks of eight leaf boxes tested in leaf clusters
-  // (each block a step), the rest being the tree's inner nodes and the
-  // ropes' moves from cell to cell.
+  // Of the steps: the blocks of eight boxes tested in leaf clusters and
+  // cluster groups (each block a step), the rest being the tree's inner
+  // nodes and the ropes' moves from cell to cell.
   std::uint64_t cluster_box_blocks = 0;
 
   TraceCounts& operator+=(const TraceCounts& o) {

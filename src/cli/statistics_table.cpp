@@ -128,7 +128,7 @@ void printTable(const RenderReport& r, std::ostream& out) {
   });
   if (total.cluster_box_blocks > 0)
     rows.push_back({"cluster box blocks", grouped(total.cluster_box_blocks) +
-                                              "  (of the steps: blocks of eight leaf boxes tested)"});
+                                              "  (of the steps: blocks of eight leaf or cluster boxes tested)"});
   rows.insert(rows.end(), {
       {"trace time", fixed(s.trace_seconds * 1000, 1) + " ms, " + std::to_string(r.threads) +
                          (r.threads > 1 ? " threads" : " thread") +
