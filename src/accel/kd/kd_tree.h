@@ -101,10 +101,10 @@ struct KdTree {
   std::vector<KdNode> cluster_nodes;
   std::vector<LeafBoxBlock> cluster_blocks;
   // With cluster groups (KdTreeOptions::cluster_group_size): the groups'
-  // boxes, each group's in consecutive blocks, and the upper tree as packets walk it,
-  // down to the clusters without groups. (A packet's rays search the
-  // clusters they reach one by one; stopping at the groups, they would part
-  // sooner: packets of four took 1.02 to 1.07 times the time.)
+  // boxes, each group's in consecutive blocks, and the upper tree as
+  // packets walk it, down to the clusters without groups. (A packet's rays
+  // search the clusters they reach one by one; stopping at the groups, they
+  // would part sooner: packets of four took 1.02 to 1.07 times the time.)
   std::vector<ClusterBoxBlock> cluster_groups;
   std::vector<KdNode> packet_cluster_nodes;
   // With ropes (KdTreeOptions::cluster_ropes): for each of cluster_nodes,

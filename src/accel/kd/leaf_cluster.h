@@ -94,7 +94,7 @@ using LeafBoxBlock = BoxBlock<TriangleRun>;
 using ClusterBoxBlock = BoxBlock<LeafClusterRun>;
 static_assert(sizeof(LeafBoxBlock) == 256 && sizeof(ClusterBoxBlock) == 256, "a block is four cache lines");
 
-// Of the leaves in met (a bit each), the one the ray enters first (the
+// Of the boxes in met (a bit each), the one the ray enters first (the
 // lowest of equals).
 inline std::uint32_t firstEntered(std::uint32_t met, const float* t_enter) {
   std::uint32_t first = static_cast<std::uint32_t>(__builtin_ctz(met));
