@@ -71,18 +71,19 @@ public:
   // Each group's clusters' boxes: the bounds of their leaves' boxes (once
   // fillBoxes has filled those).
   void fillGroupBoxes() {
-    constexpr std::uint32_t kWidth = LeafBoxBlock::kWidth;
+    constexpr std::uint32_t kGroupWidth = ClusterBoxBlock::kWidth, kLeafWidth = LeafBoxBlock::kWidth;
     for (const std::uint32_t lane : pending_clusters_) {
-      ClusterBoxBlock& group = groups[lane / kWidth];
-      const LeafClusterRun run = group.runs[lane % kWidth];
+      ClusterBoxBlock& group = groups[lane / kGroupWidth];
+      const LeafClusterRun run = group.runs[lane % kGroupWidth];
+      const std::uint32_t first = run.first_block * kLeafWidth;
       for (int axis = 0; axis < 3; ++axis) {
         float lo = std::numeric_limits<float>::infinity(), hi = -lo;
-        for (std::uint32_t leaf = run.first_block * kWidth; leaf < run.first_block * kWidth + run.leaves; ++leaf) {
-          lo = std::min(lo, blocks[leaf / kWidth].lo[axis][leaf % kWidth]);
-          hi = std::max(hi, blocks[leaf / kWidth].hi[axis][leaf % kWidth]);
+        for (std::uint32_t leaf = first; leaf < first + run.leaves; ++leaf) {
+          lo = std::min(lo, blocks[leaf / kLeafWidth].lo[axis][leaf % kLeafWidth]);
+          hi = std::max(hi, blocks[leaf / kLeafWidth].hi[axis][leaf % kLeafWidth]);
         }
-        group.lo[axis][lane % kWidth] = lo;
-        group.hi[axis][lane % kWidth] = hi;
+        group.lo[axis][lane % kGroupWidth] = lo;
+        group.hi[axis][lane % kGroupWidth] = hi;
       }
     }
   }
@@ -129,12 +130,15 @@ private:
     return !tree_.nodes[node].isLeaf() && leaves_[node] > 0 && leaves_[node] <= limit_;
   }
 
+  // A node that stands for one cluster in a group (with triangles below
+  // it): an inner node forming a cluster, or a leaf of the upper tree.
+  bool isClusterRoot(std::uint32_t node) const { return tree_.nodes[node].isLeaf() || formsCluster(node); }
+
   // The clusters a group of the node's subtree would hold: its subtrees
   // that form clusters and its upper leaves with triangles.
   std::uint32_t countClusters(std::uint32_t node) {
-    const KdNode& n = tree_.nodes[node];
-    if (n.isLeaf() || formsCluster(node)) return clusters_[node] = leaves_[node] > 0 ? 1 : 0;
-    return clusters_[node] = countClusters(node + 1) + countClusters(n.aboveChild());
+    if (isClusterRoot(node)) return clusters_[node] = leaves_[node] > 0 ? 1 : 0;
+    return clusters_[node] = countClusters(node + 1) + countClusters(tree_.nodes[node].aboveChild());
   }
 
   // Room for this many more boxes, in whole blocks at the end of blocks;
@@ -150,8 +154,8 @@ private:
   ClusterGroupRun addGroup(std::uint32_t node, const Bounds3& cell) {
     const ClusterGroupRun run{appendBlocks(groups, clusters_[node]), clusters_[node]};
     std::uint32_t lane = run.first_block * ClusterBoxBlock::kWidth;
-    const auto holds_a_cluster = [&](std::uint32_t n) { return tree_.nodes[n].isLeaf() || formsCluster(n); };
-    forEachTop(node, cell, holds_a_cluster, [&](std::uint32_t n, const Bounds3& n_cell) {
+    const auto is_cluster_root = [&](std::uint32_t n) { return isClusterRoot(n); };
+    forEachTop(node, cell, is_cluster_root, [&](std::uint32_t n, const Bounds3& n_cell) {
       if (leaves_[n] == 0) return;
       groups[lane / ClusterBoxBlock::kWidth].runs[lane % ClusterBoxBlock::kWidth] = clusterOf(n, n_cell);
       pending_clusters_.push_back(lane++);
