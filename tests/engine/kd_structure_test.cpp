@@ -411,10 +411,10 @@ TEST(KdStructure, LeafClustersStandForSmallSubtrees) {
         EXPECT_TRUE(plain.cluster_nodes.empty() && plain.cluster_blocks.empty() && plain.cluster_groups.empty());
         expectClusterNodesFollowTheTree(tree, scene.soup, {tree.cluster_nodes, group_limit}, 0, 0, tree.boxes[0],
                                         random, clusters, groups);
-        // Packets walk the upper tree down to the clusters alone.
-        if (group_limit == 0) EXPECT_TRUE(tree.cluster_groups.empty() && tree.packet_cluster_nodes.empty());
+        // Nearest-hit packets walk the upper tree down to the clusters alone.
+        if (group_limit == 0) EXPECT_TRUE(tree.cluster_groups.empty() && tree.nearest_packet_nodes.empty());
         int packet_groups = 0;
-        expectClusterNodesFollowTheTree(tree, scene.soup, {tree.packetClusterNodes(), 0}, 0, 0, tree.boxes[0], random,
+        expectClusterNodesFollowTheTree(tree, scene.soup, {tree.nearestPacketNodes(), 0}, 0, 0, tree.boxes[0], random,
                                         clusters, packet_groups);
         EXPECT_EQ(packet_groups, 0);
       }

@@ -82,8 +82,9 @@ std::vector<KdTreeOptions> allKdVariants() {
   single_leaf_clusters.cluster_ropes = true;
   variants.push_back(single_leaf_clusters);
   // Cluster groups of two, over those clusters of one leaf with ropes and
-  // packets of four searching them.
+  // packets of four searching them, any-hit packets the groups too.
   single_leaf_clusters.cluster_group_size = 2;
+  single_leaf_clusters.occlusion_packet_cluster_width = 4;
   variants.push_back(single_leaf_clusters);
   // The face diagonals' slabs (the bench's trees above have them, over
   // cells) over tight boxes, under fast.

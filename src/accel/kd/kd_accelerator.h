@@ -51,9 +51,11 @@ public:
     return query<Test, true>(ray, t_max, hit, context);
   }
 
-  // One leaf cluster's search for a ray whose search so far found `found`
-  // and the nearest hit at t_max (KdTreeOptions::packet_cluster_width:
-  // a packet's rays each search the clusters it reaches), given the ray's
+  // The search of a leaf cluster or a cluster group (a leaf of the single
+  // rays' nodes that holdsClusters) for a ray whose search so far found
+  // `found` and the nearest hit at t_max (KdTreeOptions::
+  // packet_cluster_width: a packet's rays each search the clusters it
+  // reaches), given the ray's
   // inverse direction (1 / direction, as the packet's lanes hold it: its
   // three divisions had cost the packets of the 1.6 M teapot and the
   // dragon about 1 %). True when an any-hit query is answered. The mailbox
@@ -61,13 +63,11 @@ public:
   // packet's other rays had it), so that a triangle met in an earlier
   // cluster is tested again, to the same t.
   template <typename Test, bool AnyHit, bool Counting>
-  bool searchCluster(LeafClusterRun cluster, const Ray& ray, const std::array<float, 3>& inverse_direction,
-                     float& t_max, bool& found, Hit& nearest, QueryContext<Counting>& context) const {
+  bool searchClusters(const KdNode& leaf, const Ray& ray, const std::array<float, 3>& inverse_direction,
+                      float& t_max, bool& found, Hit& nearest, QueryContext<Counting>& context) const {
     context.mailbox.nextRay();
     Search<Test> search{Test::prepare(ray), t_max, found};
-    const AxisRay axis_ray(ray, inverse_direction);
-    const ClusterRay cluster_ray(axis_ray.origin, axis_ray.inverse_direction, axis_ray.above_first);
-    const bool answered = visitCluster<Test, AnyHit>(cluster, cluster_ray, search, nearest, context);
+    const bool answered = visitClusters<Test, AnyHit>(leaf, AxisRay(ray, inverse_direction), search, nearest, context);
     t_max = search.t_max;
     found = search.found;
     return answered;

@@ -83,7 +83,9 @@ struct KdTreeOptions {
   // Up to 32, with leaf clusters: the subtrees of the single rays' nodes
   // holding from two to this many clusters become cluster groups
   // (leaf_cluster.h), searched by their clusters' boxes, eight to a block,
-  // rather than by their splits and the empty cells between them. 0: none.
+  // rather than by their splits and the empty cells between them; any-hit
+  // packets searching clusters ray by ray search the groups so too, and
+  // nearest-hit packets walk the nodes without groups. 0: none.
   unsigned cluster_group_size = 0;
 
   // 4 or 8, with leaf clusters: nearest-hit packets of at most this many

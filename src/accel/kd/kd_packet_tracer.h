@@ -6,8 +6,9 @@
 // packet that disagrees, or has a zero component, drops to single rays.
 // A packet no wider than KdTreeOptions::packet_cluster_width (any-hit
 // packets: occlusion_packet_cluster_width) walks only the tree above its
-// leaf clusters, and each ray searches the clusters it reaches as a single
-// ray does.
+// leaf clusters (any-hit packets: above the cluster groups, where the tree
+// has them), and each ray searches the clusters it reaches as a single ray
+// does.
 //
 // Answers are exactly the single-ray ones (same triangle, same t). No
 // mailbox: a triangle met again in another leaf is tested again, which
@@ -156,7 +157,9 @@ private:
     const unsigned cluster_width =
         AnyHit ? tree_.options.occlusion_packet_cluster_width : tree_.options.packet_cluster_width;
     const bool search_clusters = kWidth <= static_cast<int>(cluster_width);
-    const KdNode* const nodes = search_clusters ? tree_.packetClusterNodes().data() : tree_.nodes.data();
+    const KdNode* const nodes = !search_clusters ? tree_.nodes.data()
+                                : AnyHit         ? tree_.cluster_nodes.data()
+                                                 : tree_.nearestPacketNodes().data();
     const TriangleRun* const inner_lists = tree_.inner_lists.empty() ? nullptr : tree_.inner_lists.data();
     while (true) {
       // Lanes still looking here: a non-empty interval not beyond their hit.
@@ -192,8 +195,8 @@ private:
         live = live & lessEqual(t_enter, t_exit) & lessEqual(t_enter, t_best * slack);
         descend = descend && live.mask() != 0;
       }
-      if (descend && search_clusters && nodes[node].isCluster())
-        searchCluster<AnyHit>(nodes[node].cluster(), rays, inverse, live, t_best, found, hits);
+      if (descend && search_clusters && nodes[node].holdsClusters())
+        searchClusters<AnyHit>(nodes[node], rays, inverse, live, t_best, found, hits);
       else if (descend)
         testLeaf<AnyHit>(nodes[node].leafTriangles(), rays, ray, live, t_best, found, hits);
       // The next waiting node with a lane that can still find a nearer hit
@@ -244,15 +247,16 @@ private:
     }
   }
 
-  // Each live ray through a leaf cluster, as a single ray searches it.
+  // Each live ray through a leaf cluster or a cluster group, as a single
+  // ray searches it.
   template <bool AnyHit>
-  void searchCluster(LeafClusterRun cluster, const std::array<Ray, kWidth>& rays, const Lanes (&inverse)[3],
+  void searchClusters(const KdNode& leaf, const std::array<Ray, kWidth>& rays, const Lanes (&inverse)[3],
                      Lanes& live, Lanes& t_best, std::array<bool, kWidth>& found, std::array<Hit, kWidth>& hits) {
     alignas(32) float lane_inverse[3][kWidth];
     for (int axis = 0; axis < 3; ++axis) inverse[axis].store(lane_inverse[axis]);
     forEachLiveRay<AnyHit>(live, t_best, [&](int i, float& best) {
-      return accelerator_.searchCluster<Test, AnyHit>(
-          cluster, rays[i], {lane_inverse[0][i], lane_inverse[1][i], lane_inverse[2][i]}, best, found[i], hits[i],
+      return accelerator_.searchClusters<Test, AnyHit>(
+          leaf, rays[i], {lane_inverse[0][i], lane_inverse[1][i], lane_inverse[2][i]}, best, found[i], hits[i],
           context_);
     });
   }

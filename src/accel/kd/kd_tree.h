@@ -102,11 +102,14 @@ struct KdTree {
   std::vector<LeafBoxBlock> cluster_blocks;
   // With cluster groups (KdTreeOptions::cluster_group_size): the groups'
   // boxes, each group's in consecutive blocks, and the upper tree as
-  // packets walk it, down to the clusters without groups. (A packet's rays
-  // search the clusters they reach one by one; stopping at the groups, they
-  // would part sooner: packets of four took 1.02 to 1.07 times the time.)
+  // nearest-hit packets walk it, down to the clusters without groups. (A
+  // packet's rays search the clusters they reach one by one; stopping at
+  // the groups, primary rays, which meet the surface together, would part
+  // sooner: packets of four took 1.02 to 1.07 times the time. Any-hit
+  // packets, whose rays start each in its own leaf, walk the single rays'
+  // nodes, groups and all: 0.97 to 0.98 of their time.)
   std::vector<ClusterBoxBlock> cluster_groups;
-  std::vector<KdNode> packet_cluster_nodes;
+  std::vector<KdNode> nearest_packet_nodes;
   // With ropes (KdTreeOptions::cluster_ropes): for each of cluster_nodes,
   // its cell and the nodes beyond its faces.
   std::vector<NodeRopes> cluster_ropes;
@@ -131,9 +134,9 @@ struct KdTree {
                                                   [](const KdNode& n) { return n.isClusterGroup(); }));
   }
 
-  // The nodes packets walk to search the clusters ray by ray.
-  const std::vector<KdNode>& packetClusterNodes() const {
-    return packet_cluster_nodes.empty() ? cluster_nodes : packet_cluster_nodes;
+  // The nodes nearest-hit packets walk to search the clusters ray by ray.
+  const std::vector<KdNode>& nearestPacketNodes() const {
+    return nearest_packet_nodes.empty() ? cluster_nodes : nearest_packet_nodes;
   }
 
   const LeafBlocks<TriangleBlock4>& leafBlocks(Lanes4) const { return blocks4; }
@@ -144,7 +147,7 @@ struct KdTree {
            boxes.size() * sizeof(Bounds3) + triangle_indices.size() * sizeof(std::uint32_t) +
            blocks4.size() * sizeof(TriangleBlock4) + blocks8.size() * sizeof(TriangleBlock8) +
            cluster_nodes.size() * sizeof(KdNode) + cluster_blocks.size() * sizeof(LeafBoxBlock) +
-           cluster_groups.size() * sizeof(ClusterBoxBlock) + packet_cluster_nodes.size() * sizeof(KdNode) +
+           cluster_groups.size() * sizeof(ClusterBoxBlock) + nearest_packet_nodes.size() * sizeof(KdNode) +
            cluster_ropes.size() * sizeof(NodeRopes);
   }
 };

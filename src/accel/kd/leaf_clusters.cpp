@@ -217,7 +217,7 @@ void addLeafClusters(KdTree& tree, const TriangleSoup& soup) {
   writer.fillBoxes();
   writer.fillGroupBoxes();
   tree.cluster_nodes = std::move(writer.nodes);
-  tree.packet_cluster_nodes = std::move(writer.packet_nodes);
+  tree.nearest_packet_nodes = std::move(writer.packet_nodes);
   tree.leaf_clusters = writer.clusterCount();
   tree.cluster_blocks = std::move(writer.blocks);
   tree.cluster_groups = std::move(writer.groups);
