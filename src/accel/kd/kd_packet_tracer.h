@@ -152,8 +152,10 @@ private:
     const Lanes slack = Lanes::broadcast(kHitSlack);
     const Lanes relative = Lanes::broadcast(4 * std::numeric_limits<float>::epsilon());
     const Lanes sign_bit = Lanes::broadcast(-0.0f);
-    // Searching clusters ray by ray, packets walk the single rays' nodes
-    // (only there is a leaf whose count has the cluster flag a cluster).
+    // Searching clusters ray by ray, packets walk the tree's upper part
+    // (only there is a leaf whose count has the cluster flag a cluster):
+    // any-hit packets the single rays' nodes, groups and all, nearest-hit
+    // packets the same nodes without groups.
     const unsigned cluster_width =
         AnyHit ? tree_.options.occlusion_packet_cluster_width : tree_.options.packet_cluster_width;
     const bool search_clusters = kWidth <= static_cast<int>(cluster_width);

@@ -90,7 +90,7 @@ public:
 
   std::size_t clusterCount() const { return cluster_count_; }
 
-  std::vector<KdNode> nodes, packet_nodes;
+  std::vector<KdNode> nodes, nearest_packet_nodes;
   std::vector<LeafBoxBlock> blocks;
   std::vector<ClusterBoxBlock> groups;
 
@@ -213,11 +213,11 @@ void addLeafClusters(KdTree& tree, const TriangleSoup& soup) {
   if (tree.options.leaf_cluster_size == 0 || tree.nodes.empty()) return;
   LeafClusterWriter writer(tree, soup);
   writer.write(0, tree.boxes[0], tree.options.cluster_group_size, writer.nodes);
-  if (tree.options.cluster_group_size > 0) writer.write(0, tree.boxes[0], 0, writer.packet_nodes);
+  if (tree.options.cluster_group_size > 0) writer.write(0, tree.boxes[0], 0, writer.nearest_packet_nodes);
   writer.fillBoxes();
   writer.fillGroupBoxes();
   tree.cluster_nodes = std::move(writer.nodes);
-  tree.nearest_packet_nodes = std::move(writer.packet_nodes);
+  tree.nearest_packet_nodes = std::move(writer.nearest_packet_nodes);
   tree.leaf_clusters = writer.clusterCount();
   tree.cluster_blocks = std::move(writer.blocks);
   tree.cluster_groups = std::move(writer.groups);
