@@ -96,8 +96,9 @@ struct KdTree {
   LeafBlocks<TriangleBlock4> blocks4;  // the leaf blocks of width 4
   LeafBlocks<TriangleBlock8> blocks8;  // or 8
   // With leaf clusters (KdTreeOptions::leaf_cluster_size): the nodes as
-  // single rays search them, the tree's upper part down to its clusters,
-  // and the clusters' boxes, each cluster's in consecutive blocks.
+  // single rays (and any-hit packets searching clusters) walk them, the
+  // tree's upper part down to its clusters and cluster groups, and the
+  // clusters' boxes, each cluster's in consecutive blocks.
   std::vector<KdNode> cluster_nodes;
   std::vector<LeafBoxBlock> cluster_blocks;
   // With cluster groups (KdTreeOptions::cluster_group_size): the groups'

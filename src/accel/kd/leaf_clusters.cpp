@@ -4,9 +4,11 @@
 // one) written as one node naming its leaves' boxes; with cluster groups,
 // each subtree above them holding two to cluster_group_size clusters
 // (below a larger one) as one node naming their boxes, a leaf of the upper
-// tree that holds triangles counting as a cluster of one leaf there. The
-// tree's own nodes stay as they were, for packets (whose rays the boxes
-// would part) and everything else.
+// tree that holds triangles counting as a cluster of one leaf there; and
+// with groups the upper tree once more without them, naming the same
+// clusters, for nearest-hit packets. The tree's own nodes stay as they
+// were, for packets walking whole subtrees (whose rays the boxes would
+// part) and everything else.
 
 #include "accel/kd/kd_build_support.h"
 #include "geometry/corner_registers.h"
