@@ -54,8 +54,9 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME classic_measure_script
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/classic/measure_test.py)
 
-# scripts/ladder.py's last row traces as the bench's tree does.
-add_test(NAME ladder_script_ends_at_the_bench_tree
+# scripts/ladder.py's rungs each render brute force's image, and its last
+# row traces as the bench's tree does.
+add_test(NAME ladder_rungs_render_brute_forces_image
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/engine/ladder_test.py $<TARGET_FILE:kdtrace>)
 
 # The example of the engine in a program of one's own: its tree's answers

@@ -1,13 +1,15 @@
 #!/usr/bin/env python3
-"""scripts/ladder.py's last row is the bench's tree: the options the row
-lists trace the course image with the options and counts of
-`--accel quickest --test moller-trumbore`, so that the README's ladder ends
-where the benchmark begins.
+"""scripts/ladder.py's rungs, the one list of them: each rung renders the
+course image brute force renders, with each of the tests the leaves may use;
+and the last row is the bench's tree: the options the row lists trace the
+course image with the options and counts of `--accel quickest --test
+moller-trumbore`, so that the README's ladder ends where the benchmark begins.
 
     ladder_test.py KDTRACE   (the kdtrace binary to run)"""
 
 import importlib.util
 import os
+import subprocess
 import sys
 import tempfile
 import unittest
@@ -23,7 +25,53 @@ COUNTS = ["nodes", "leaves", "max_depth", "tree_references", "tree_bytes", "leaf
           "traversal_steps", "leaves_visited", "cluster_box_blocks"]
 
 
+# The ray/triangle tests every rung is checked with (the rungs' own choice of
+# test set aside): the course's, the watertight one and the one the leaf
+# blocks use.
+TESTS = ["optimized", "watertight", "moller-trumbore"]
+
+
+def without_test(options):
+    """The rung's options without its choice of ray/triangle test."""
+    kept = []
+    skip = False
+    for option in options:
+        if skip:
+            skip = False
+        elif option == "--test":
+            skip = True
+        else:
+            kept.append(option)
+    return kept
+
+
+def render_image(options, directory):
+    """The course image's pixels (binary PPM) as the options render it."""
+    image = os.path.join(directory, "image.ppm")
+    result = subprocess.run([ladder.KDTRACE, "render", "-o", image] + options, capture_output=True, text=True)
+    if result.returncode != 0:
+        raise AssertionError("%s failed: %s" % (" ".join(options), result.stderr))
+    with open(image, "rb") as f:
+        return f.read()
+
+
 class LadderTest(unittest.TestCase):
+    def test_every_rung_renders_brute_forces_image(self):
+        # Set apart from its test, the Möller-Trumbore rung is the one before it.
+        rungs = []
+        for name, options in ladder.STEPS + ladder.TRADE_OFFS:
+            options = without_test(options)
+            if "brute" not in options and options not in [o for _, o in rungs]:
+                rungs.append((name, options))
+        self.assertGreater(len(rungs), 15)
+        with tempfile.TemporaryDirectory() as directory:
+            for test in TESTS:
+                brute = render_image(["--accel", "brute", "--test", test], directory)
+                self.assertGreater(len(brute), 256 * 256 * 3)
+                for name, options in rungs:
+                    with self.subTest(rung=name, test=test):
+                        self.assertTrue(render_image(options + ["--test", test], directory) == brute)
+
     def test_the_last_row_is_the_quickest_preset(self):
         name, options = ladder.TRADE_OFFS[-1]
         self.assertIn("quickest", name)

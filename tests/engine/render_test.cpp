@@ -1,5 +1,8 @@
-// Rendering: every accelerator gives the same image as brute force on the
-// course scene, and the watertight test closes the gaps of shared edges.
+// Rendering: the camera's rays, the image's counts with any number of
+// threads, the origin weight's effect on the course image, and the
+// watertight test closing the gaps of shared edges. (That every rung of the
+// ladder renders brute force's image is tested by ladder_test.py, over the
+// rungs of scripts/ladder.py.)
 
 #include "accel/accelerator.h"
 #include "engine/test_scenes.h"
@@ -10,53 +13,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <variant>
 
 namespace kdtrace::testing {
 namespace {
-
-std::vector<AcceleratorChoice> ladder() {
-  std::vector<AcceleratorChoice> choices;
-  auto add = [&](const std::string& name, KdTreeOptions options) { choices.push_back({name, options}); };
-  KdTreeOptions o = classicOptions();
-  add("classic", o);
-  o.traversal = Traversal::ordered;
-  add("+ ordered", o);
-  o.bounds = ChildBounds::tight;
-  add("+ tight", o);
-  o.straddle = StraddlePolicy::both;
-  add("+ both", o);
-  o.straddle = StraddlePolicy::clip;
-  add("+ clip", o);
-  o.split = SplitMethod::sah;
-  o.leaf_size = 1;
-  add("+ sah", o);
-  add("fast", fastOptions());
-  KdTreeOptions quickest = fastOptions();
-  quickest.termination_factor = 1;
-  quickest.extra_depth = 0;
-  quickest.empty_bonus = 0.3f;
-  add("greedy", quickest);
-  quickest.leaf_block_width = 4;
-  add("+ leaf blocks of 4", quickest);
-  quickest.leaf_block_width = 8;
-  add("+ leaf blocks of 8", quickest);
-  quickest.intersection_cost = 2;
-  add("+ a block's test as two steps", quickest);
-  quickest.binned_above = 1024;
-  add("+ upper levels binned", quickest);
-  quickest.leaf_cluster_size = 32;
-  add("+ leaf clusters", quickest);
-  quickest.cluster_ropes = true;
-  add("+ ropes", quickest);
-  quickest.diagonal_slabs = true;
-  add("+ diagonal slabs", quickest);
-  quickest.origin_weight = 0.5f;
-  add("+ origin weight", quickest);
-  quickest.cluster_group_size = 16;
-  add("+ cluster groups (the bench's tree)", quickest);
-  return choices;
-}
 
 // A look-at camera holds its rays' directions, not a view plane one unit
 // from the eye: framing a box moved 1e5 from the origin gives the rays of
@@ -82,51 +41,6 @@ TEST(Camera, FramingKeepsItsRaysFarFromTheOriginAndForVastBoxes) {
   EXPECT_GT(length(ray.origin), 1e25f);
   EXPECT_NEAR(length(Vec3(3e25f, 4e25f, 0)) / 5e25f, 1, 1e-6);
   EXPECT_NEAR(length(Vec3(3e-25f, 4e-25f, 0)) / 5e-25f, 1, 1e-6);
-}
-
-TEST(Render, EveryAcceleratorGivesBruteForcesImageOnTheCourseScene) {
-  const Mesh mesh = makeTeapot();
-  const TriangleSoup soup(mesh);
-  const Camera camera = Camera::course(256, 256);
-  RenderSettings settings;
-  settings.counting = false;
-  for (TriangleTestKind test :
-       {TriangleTestKind::optimized, TriangleTestKind::watertight, TriangleTestKind::moller_trumbore}) {
-    settings.test = test;
-    RenderResult brute = render(mesh, BruteForce(soup), camera, CourseLighting(), settings);
-    for (const AcceleratorChoice& choice : ladder()) {
-      RenderResult other = render(mesh, makeAccelerator(soup, choice), camera, CourseLighting(), settings);
-      EXPECT_TRUE(other.image.rgb() == brute.image.rgb()) << choice.name << ", " << name(test);
-    }
-  }
-}
-
-// The ladder's last rung is the bench's tree itself: built with
-// quickestOptions it is the same tree, node for node, and traces the course
-// image with the same work (scripts/ladder.py's last row is the same rung).
-TEST(Render, TheLaddersLastRungIsTheBenchsTree) {
-  const Mesh mesh = makeTeapot();
-  const TriangleSoup soup(mesh);
-  const Accelerator rung = makeAccelerator(soup, ladder().back());
-  const Accelerator bench = makeAccelerator(soup, {"quickest", quickestOptions(soup.size())});
-  const KdTree& a = std::get<KdAccelerator>(rung).tree();
-  const KdTree& b = std::get<KdAccelerator>(bench).tree();
-  EXPECT_EQ(a.nodes.size(), b.nodes.size());
-  EXPECT_EQ(a.cluster_nodes.size(), b.cluster_nodes.size());
-  EXPECT_EQ(a.cluster_ropes.size(), b.cluster_ropes.size());
-  EXPECT_EQ(a.references, b.references);
-  EXPECT_EQ(a.bytes(), b.bytes());
-  EXPECT_EQ(a.diagonal_slabs.usable(), b.diagonal_slabs.usable());
-  RenderSettings settings;
-  settings.test = TriangleTestKind::moller_trumbore;
-  const auto counts = [&](const Accelerator& accelerator) {
-    return render(mesh, accelerator, Camera::course(256, 256), CourseLighting(), settings).statistics.total();
-  };
-  const TraceCounts x = counts(rung), y = counts(bench);
-  EXPECT_EQ(x.intersection_tests, y.intersection_tests);
-  EXPECT_EQ(x.traversal_steps, y.traversal_steps);
-  EXPECT_EQ(x.leaves_visited, y.leaves_visited);
-  EXPECT_EQ(x.cluster_box_blocks, y.cluster_box_blocks);
 }
 
 // Weighing the shadow rays that start on the surface (the quickest
