@@ -30,6 +30,21 @@ protected:
   std::string directory = test_support::makeTemporaryDirectory();
   CommandResult run(const std::string& arguments) { return runCommand(kKdtrace + " " + arguments, directory); }
   nlohmann::json json(const std::string& name) { return nlohmann::json::parse(readFile(directory + "/" + name)); }
+
+  // The statistics of the course image as the bench's tree renders it
+  // (--test moller-trumbore, two threads) with `options` and `option` set
+  // to `off`, then to `on`: the two rungs whose counts a test pins.
+  std::pair<nlohmann::json, nlohmann::json> quickestWithout(const std::string& options, const std::string& option,
+                                                             const std::string& off, const std::string& on) {
+    std::pair<nlohmann::json, nlohmann::json> stats;
+    for (const std::string& value : {off, on}) {
+      CommandResult result = run("render --accel quickest --test moller-trumbore --threads 2 " + options + " " + option +
+                                 " " + value + " --stats-json rung.json");
+      EXPECT_EQ(result.exit_code, 0) << result.err;
+      (value == off ? stats.first : stats.second) = json("rung.json");
+    }
+    return stats;
+  }
 };
 
 TEST_F(KdtraceCommand, RendersTheBuiltInTeapotByDefault) {
@@ -314,13 +329,8 @@ constexpr CourseTeapotCounts kCourseTeapot{856604, 659386, 48934, 578004, 658770
 // passing over some leaves the steps visited. The counts are the same
 // whatever the threads, and change only when the tree does.
 TEST_F(KdtraceCommand, LeafClustersTakeSingleRaysInFewerSteps) {
-  for (const char* clusters : {"0", "32"}) {
-    CommandResult result = run(std::string("render --accel quickest --test moller-trumbore --cluster-groups 0 --diagonal-slabs 0 --ropes 0 "
-                                           "--leaf-clusters ") +
-                               clusters + " --threads 2 --stats-json " + clusters + ".json");
-    ASSERT_EQ(result.exit_code, 0) << result.err;
-  }
-  const nlohmann::json without = json("0.json"), with = json("32.json");
+  const auto [without, with] =
+      quickestWithout("--cluster-groups 0 --diagonal-slabs 0 --ropes 0", "--leaf-clusters", "0", "32");
   EXPECT_EQ(with["hits"], without["hits"]);
   EXPECT_EQ(with["occluded"], without["occluded"]);
   EXPECT_EQ(with["nodes"], without["nodes"]);
@@ -345,13 +355,7 @@ TEST_F(KdtraceCommand, LeafClustersTakeSingleRaysInFewerSteps) {
 // and leaves, and the primary rays' steps, in fewer steps for the shadow
 // rays. The counts are the same whatever the threads.
 TEST_F(KdtraceCommand, RopesTakeShadowRaysInFewerSteps) {
-  for (const char* ropes : {"0", "1"}) {
-    CommandResult result = run(std::string("render --accel quickest --test moller-trumbore --cluster-groups 0 --diagonal-slabs 0 --threads 2 "
-                                           "--ropes ") +
-                               ropes + " --stats-json ropes" + ropes + ".json");
-    ASSERT_EQ(result.exit_code, 0) << result.err;
-  }
-  const nlohmann::json without = json("ropes0.json"), with = json("ropes1.json");
+  const auto [without, with] = quickestWithout("--cluster-groups 0 --diagonal-slabs 0", "--ropes", "0", "1");
   EXPECT_EQ(with["accelerator"]["cluster_ropes"], true);
   EXPECT_EQ(without["accelerator"]["cluster_ropes"], false);
   for (const char* key : {"hits", "occluded", "intersection_tests", "leaves_visited"})
@@ -367,12 +371,7 @@ TEST_F(KdtraceCommand, RopesTakeShadowRaysInFewerSteps) {
 // tree: the same answers, the same shadow rays' counts, fewer primary steps,
 // tests and leaves. The counts are the same whatever the threads.
 TEST_F(KdtraceCommand, DiagonalSlabsTakePrimaryRaysInFewerSteps) {
-  for (const char* slabs : {"0", "1"}) {
-    CommandResult result = run(std::string("render --accel quickest --test moller-trumbore --cluster-groups 0 --threads 2 --diagonal-slabs ") +
-                               slabs + " --stats-json slabs" + slabs + ".json");
-    ASSERT_EQ(result.exit_code, 0) << result.err;
-  }
-  const nlohmann::json without = json("slabs0.json"), with = json("slabs1.json");
+  const auto [without, with] = quickestWithout("--cluster-groups 0", "--diagonal-slabs", "0", "1");
   EXPECT_EQ(with["accelerator"]["diagonal_slabs"], true);
   EXPECT_EQ(without["accelerator"]["diagonal_slabs"], false);
   for (const char* key : {"hits", "occluded", "nodes", "tree_bytes"}) EXPECT_EQ(with[key], without[key]) << key;
@@ -395,12 +394,7 @@ TEST_F(KdtraceCommand, DiagonalSlabsTakePrimaryRaysInFewerSteps) {
 // boxes counts as one) to the same answers. The counts are the same
 // whatever the threads.
 TEST_F(KdtraceCommand, ClusterGroupsTakeSingleRaysInFewerSteps) {
-  for (const char* groups : {"0", "16"}) {
-    CommandResult result = run(std::string("render --accel quickest --test moller-trumbore --threads 2 --cluster-groups ") +
-                               groups + " --stats-json groups" + groups + ".json");
-    ASSERT_EQ(result.exit_code, 0) << result.err;
-  }
-  const nlohmann::json without = json("groups0.json"), with = json("groups16.json");
+  const auto [without, with] = quickestWithout("", "--cluster-groups", "0", "16");
   EXPECT_EQ(with["accelerator"]["cluster_group_size"], 16);
   EXPECT_EQ(without["accelerator"]["cluster_group_size"], 0);
   for (const char* key : {"hits", "occluded", "nodes", "leaf_clusters"}) EXPECT_EQ(with[key], without[key]) << key;
