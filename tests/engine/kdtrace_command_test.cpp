@@ -34,8 +34,8 @@ protected:
   // The statistics of the course image as the bench's tree renders it
   // (--test moller-trumbore, two threads) with `options` and `option` set
   // to `off`, then to `on`: the two rungs whose counts a test pins.
-  std::pair<nlohmann::json, nlohmann::json> quickestWithout(const std::string& options, const std::string& option,
-                                                             const std::string& off, const std::string& on) {
+  std::pair<nlohmann::json, nlohmann::json> twoRungs(const std::string& options, const std::string& option,
+                                                      const std::string& off, const std::string& on) {
     std::pair<nlohmann::json, nlohmann::json> stats;
     for (const std::string& value : {off, on}) {
       CommandResult result = run("render --accel quickest --test moller-trumbore --threads 2 " + options + " " + option +
@@ -329,8 +329,7 @@ constexpr CourseTeapotCounts kCourseTeapot{856604, 659386, 48934, 578004, 658770
 // passing over some leaves the steps visited. The counts are the same
 // whatever the threads, and change only when the tree does.
 TEST_F(KdtraceCommand, LeafClustersTakeSingleRaysInFewerSteps) {
-  const auto [without, with] =
-      quickestWithout("--cluster-groups 0 --diagonal-slabs 0 --ropes 0", "--leaf-clusters", "0", "32");
+  const auto [without, with] = twoRungs("--cluster-groups 0 --diagonal-slabs 0 --ropes 0", "--leaf-clusters", "0", "32");
   EXPECT_EQ(with["hits"], without["hits"]);
   EXPECT_EQ(with["occluded"], without["occluded"]);
   EXPECT_EQ(with["nodes"], without["nodes"]);
@@ -355,7 +354,7 @@ TEST_F(KdtraceCommand, LeafClustersTakeSingleRaysInFewerSteps) {
 // and leaves, and the primary rays' steps, in fewer steps for the shadow
 // rays. The counts are the same whatever the threads.
 TEST_F(KdtraceCommand, RopesTakeShadowRaysInFewerSteps) {
-  const auto [without, with] = quickestWithout("--cluster-groups 0 --diagonal-slabs 0", "--ropes", "0", "1");
+  const auto [without, with] = twoRungs("--cluster-groups 0 --diagonal-slabs 0", "--ropes", "0", "1");
   EXPECT_EQ(with["accelerator"]["cluster_ropes"], true);
   EXPECT_EQ(without["accelerator"]["cluster_ropes"], false);
   for (const char* key : {"hits", "occluded", "intersection_tests", "leaves_visited"})
@@ -371,7 +370,7 @@ TEST_F(KdtraceCommand, RopesTakeShadowRaysInFewerSteps) {
 // tree: the same answers, the same shadow rays' counts, fewer primary steps,
 // tests and leaves. The counts are the same whatever the threads.
 TEST_F(KdtraceCommand, DiagonalSlabsTakePrimaryRaysInFewerSteps) {
-  const auto [without, with] = quickestWithout("--cluster-groups 0", "--diagonal-slabs", "0", "1");
+  const auto [without, with] = twoRungs("--cluster-groups 0", "--diagonal-slabs", "0", "1");
   EXPECT_EQ(with["accelerator"]["diagonal_slabs"], true);
   EXPECT_EQ(without["accelerator"]["diagonal_slabs"], false);
   for (const char* key : {"hits", "occluded", "nodes", "tree_bytes"}) EXPECT_EQ(with[key], without[key]) << key;
@@ -394,7 +393,7 @@ TEST_F(KdtraceCommand, DiagonalSlabsTakePrimaryRaysInFewerSteps) {
 // boxes counts as one) to the same answers. The counts are the same
 // whatever the threads.
 TEST_F(KdtraceCommand, ClusterGroupsTakeSingleRaysInFewerSteps) {
-  const auto [without, with] = quickestWithout("", "--cluster-groups", "0", "16");
+  const auto [without, with] = twoRungs("", "--cluster-groups", "0", "16");
   EXPECT_EQ(with["accelerator"]["cluster_group_size"], 16);
   EXPECT_EQ(without["accelerator"]["cluster_group_size"], 0);
   for (const char* key : {"hits", "occluded", "nodes", "leaf_clusters"}) EXPECT_EQ(with[key], without[key]) << key;
