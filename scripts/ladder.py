@@ -13,8 +13,8 @@ writes it into README.md between the ladder markers.
 import argparse
 import json
 import os
+import random
 import re
-import statistics
 import subprocess
 import sys
 import tempfile
@@ -113,28 +113,38 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--readme", action="store_true", help="write the table into README.md")
     parser.add_argument("--rounds", type=int, default=5,
-                        help="rounds over all steps, so that the machine's changing load spreads over all "
-                             "of them; each round times 3 traces per step (brute force: one round)")
+                        help="rounds over all steps, each in an order of its own, so that the machine's "
+                             "changing load spreads over all of them; each round times 3 traces per step "
+                             "(brute force: one round)")
     arguments = parser.parse_args()
     if not os.access(KDTRACE, os.X_OK):
         sys.exit("ladder.py: build/kdtrace is missing: run scripts/setup first")
     steps = STEPS + TRADE_OFFS
     times = {name: [] for name, _ in steps}
+    stats = {}
     with tempfile.TemporaryDirectory() as directory:
-        rows = []
         for round_number in range(arguments.rounds):
-            for name, options in steps:
+            # Each round in an order of its own: on a shared machine the
+            # speed can change in a rhythm of its own, which a fixed order
+            # would lay on the same steps round after round.
+            order = list(steps) if round_number == 0 else random.Random(round_number).sample(steps, len(steps))
+            for name, options in order:
                 if "brute" in options and round_number > 0:
                     continue
                 s = measure(options, 3, directory)
                 times[name].append(s["trace_seconds"])
-                if round_number == 0:
-                    rows.append((name, s))
+                stats.setdefault(name, s)
             print("measured: round %d" % (round_number + 1), file=sys.stderr)
+    rows = [(name, stats[name]) for name, _ in steps]
+    # The least of the rounds, not their median: on this kind of shared
+    # machine a process's trace times fall into a quick mode and a slow one
+    # (the same tree, one process after another, about 6.5 ms or about 9.5
+    # ms on the course's teapot), and the median of a few rounds lands in
+    # either, from step to step.
     for name, s in rows:
-        s["trace_seconds"] = statistics.median(times[name])
-    text = ("Measured on %s, one thread; trace times are medians over %d rounds of the steps in turn, each the "
-            "median of 3 traces (brute force: one round).\n\n%s" % (cpu_name(), arguments.rounds, table(rows)))
+        s["trace_seconds"] = min(times[name])
+    text = ("Measured on %s, one thread; trace times are the least over %d rounds of the steps, each round in "
+            "an order of its own, each time the median of 3 traces (brute force: one round).\n\n%s" % (cpu_name(), arguments.rounds, table(rows)))
     print(text)
     if arguments.readme:
         readme_path = os.path.join(ROOT, "README.md")
