@@ -144,7 +144,8 @@ def main():
     for name, s in rows:
         s["trace_seconds"] = min(times[name])
     text = ("Measured on %s, one thread; trace times are the least over %d rounds of the steps, each round in "
-            "an order of its own, each time the median of 3 traces (brute force: one round).\n\n%s" % (cpu_name(), arguments.rounds, table(rows)))
+            "an order of its own, each time the median of 3 traces (brute force: one round).\n\n%s"
+            % (cpu_name(), arguments.rounds, table(rows)))
     print(text)
     if arguments.readme:
         readme_path = os.path.join(ROOT, "README.md")

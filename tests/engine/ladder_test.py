@@ -70,7 +70,8 @@ class LadderTest(unittest.TestCase):
                 self.assertGreater(len(brute), 256 * 256 * 3)
                 for name, options in rungs:
                     with self.subTest(rung=name, test=test):
-                        self.assertTrue(render_image(options + ["--test", test], directory) == brute)
+                        image = render_image(options + ["--test", test], directory)
+                        self.assertTrue(image == brute, "the image differs from brute force's")
 
     def test_the_last_row_is_the_quickest_preset(self):
         name, options = ladder.TRADE_OFFS[-1]
