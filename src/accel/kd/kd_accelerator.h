@@ -55,10 +55,9 @@ public:
   // rays' nodes that holdsClusters) for a ray whose search so far found
   // `found` and the nearest hit at t_max (KdTreeOptions::
   // packet_cluster_width: a packet's rays each search the clusters it
-  // reaches), given the ray's
-  // inverse direction (1 / direction, as the packet's lanes hold it: its
-  // three divisions had cost the packets of the 1.6 M teapot and the
-  // dragon about 1 %). True when an any-hit query is answered. The mailbox
+  // reaches), given the ray's inverse direction (1 / direction, as the
+  // packet's lanes hold it: its three divisions had cost the packets of
+  // the 1.6 M teapot and the dragon about 1 %). True when an any-hit query is answered. The mailbox
   // starts afresh: the ray's marks from clusters before are gone (the
   // packet's other rays had it), so that a triangle met in an earlier
   // cluster is tested again, to the same t.

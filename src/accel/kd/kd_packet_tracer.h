@@ -253,7 +253,7 @@ private:
   // ray searches it.
   template <bool AnyHit>
   void searchClusters(const KdNode& leaf, const std::array<Ray, kWidth>& rays, const Lanes (&inverse)[3],
-                     Lanes& live, Lanes& t_best, std::array<bool, kWidth>& found, std::array<Hit, kWidth>& hits) {
+                      Lanes& live, Lanes& t_best, std::array<bool, kWidth>& found, std::array<Hit, kWidth>& hits) {
     alignas(32) float lane_inverse[3][kWidth];
     for (int axis = 0; axis < 3; ++axis) inverse[axis].store(lane_inverse[axis]);
     forEachLiveRay<AnyHit>(live, t_best, [&](int i, float& best) {
