@@ -36,14 +36,13 @@ protected:
   // to `off`, then to `on`: the two rungs whose counts a test pins.
   std::pair<nlohmann::json, nlohmann::json> twoRungs(const std::string& options, const std::string& option,
                                                       const std::string& off, const std::string& on) {
-    std::pair<nlohmann::json, nlohmann::json> stats;
-    for (const std::string& value : {off, on}) {
+    const auto rung = [&](const std::string& value) {
       CommandResult result = run("render --accel quickest --test moller-trumbore --threads 2 " + options + " " + option +
                                  " " + value + " --stats-json rung.json");
       EXPECT_EQ(result.exit_code, 0) << result.err;
-      (value == off ? stats.first : stats.second) = json("rung.json");
-    }
-    return stats;
+      return json("rung.json");
+    };
+    return {rung(off), rung(on)};
   }
 };
 
