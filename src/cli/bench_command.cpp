@@ -205,18 +205,24 @@ void addEmbreeMeasurements(const EmbreeScene& e, double build, const Camera& cam
 }
 #endif
 
-// The core probes timed before each run of images: [run][core].
+// The probes timed before each run of images: [run][core].
 using CoreProbes = std::vector<std::vector<double>>;
 
+// Both probes of core_probe.h, run by run.
+struct MachineProbes {
+  CoreProbes arithmetic, cache;
+};
+
 // Traces every measurement's image runs times, the measurements taking
-// turns, and returns the core probes timed on every core before each run
+// turns, and returns the probes timed on every core before each run
 // (core_probe.h). Under callgrind with --instr-atstart=no only these traces
 // are counted: with --systems and --modes naming one, the instructions (and
 // simulated cache misses) of its images alone.
-CoreProbes traceInTurns(int runs, std::vector<Measurement>& measurements) {
-  CoreProbes core_probes;
+MachineProbes traceInTurns(int runs, std::vector<Measurement>& measurements) {
+  MachineProbes probes;
   for (int run = 0; run < runs; ++run) {
-    core_probes.push_back(coreProbesNanoseconds());  // not counted under callgrind
+    probes.arithmetic.push_back(coreProbesNanoseconds());  // neither counted under callgrind
+    probes.cache.push_back(cacheProbesNanoseconds());
 #ifdef KDTRACE_HAVE_CALLGRIND
     CALLGRIND_START_INSTRUMENTATION;
 #endif
@@ -229,7 +235,7 @@ CoreProbes traceInTurns(int runs, std::vector<Measurement>& measurements) {
     CALLGRIND_STOP_INSTRUMENTATION;
 #endif
   }
-  return core_probes;
+  return probes;
 }
 
 // The scene's camera and light: the course's, or framing the scene.
@@ -254,15 +260,23 @@ std::vector<double> eachRuns(const CoreProbes& probes, double (*pick)(const std:
   return figures;
 }
 
-// The runs whose busiest core probed within a quarter of the quietest
-// run's busiest: the runs on the quietest machine the bench saw (on the AMD
-// EPYC guest, about 1.0 ns a core of its own, up to 2.2 a shared one). One
-// run at least.
-std::vector<bool> quietestRuns(const CoreProbes& probes) {
-  const std::vector<double> busiest = eachRuns(probes, most);
+// The runs on the quietest machine the bench saw: those whose busiest core
+// probed within a quarter of the quietest run's busiest (on the AMD EPYC
+// guests about 0.9 to 1.0 ns a core of its own, up to 2.2 a shared one),
+// and of them those whose slowest cache probe read at most twice the least
+// of theirs (on the Zen 5 guest about 15 to 50 ns with the caches to
+// itself, 120 to 170 with them thrashed). One run at least.
+std::vector<bool> quietestRuns(const MachineProbes& probes) {
+  const std::vector<double> busiest = eachRuns(probes.arithmetic, most);
+  const std::vector<double> slowest_cache = eachRuns(probes.cache, most);
   const double bar = 1.25 * least(busiest);
+  std::vector<double> quiet_cores_cache;
+  for (std::size_t run = 0; run < busiest.size(); ++run)
+    if (busiest[run] <= bar) quiet_cores_cache.push_back(slowest_cache[run]);
+  const double cache_bar = 2 * least(quiet_cores_cache);
   std::vector<bool> quiet;
-  for (double probe : busiest) quiet.push_back(probe <= bar);
+  for (std::size_t run = 0; run < busiest.size(); ++run)
+    quiet.push_back(busiest[run] <= bar && slowest_cache[run] <= cache_bar);
   return quiet;
 }
 
@@ -354,7 +368,7 @@ nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments&
     addEmbreeMeasurements(*embree[i].last, embree[i].medianSeconds(), camera, lighting, size, a.threads[i], a.modes,
                           measurements);
 #endif
-  const CoreProbes core_probes = traceInTurns(a.runs, measurements);
+  const MachineProbes probes = traceInTurns(a.runs, measurements);
   nlohmann::ordered_json result;
   result["scene"] = scene.name;
   result["triangles"] = scene.mesh.triangles.size();
@@ -367,10 +381,11 @@ nlohmann::ordered_json benchScene(const BenchScene& scene, const BenchArguments&
 #ifdef KDTRACE_HAVE_EMBREE
   if (with_embree) result["embree_bytes_per_triangle"] = double(embree.front().last->bvhBytes()) / double(soup.size());
 #endif
-  result["core_probe_ns"] = core_probes;
-  const std::vector<bool> quiet = quietestRuns(core_probes);
+  result["core_probe_ns"] = probes.arithmetic;
+  result["cache_probe_ns"] = probes.cache;
+  const std::vector<bool> quiet = quietestRuns(probes);
   result["quietest_runs"] = std::count(quiet.begin(), quiet.end(), true);
-  const std::vector<bool> alike = alikeCoreRuns(core_probes);
+  const std::vector<bool> alike = alikeCoreRuns(probes.arithmetic);
   const auto alike_runs = std::count(alike.begin(), alike.end(), true);
   result["alike_core_runs"] = alike_runs;
   for (const Measurement& m : measurements) {
@@ -413,17 +428,27 @@ std::string figure(const nlohmann::ordered_json& record, const char* key, const 
   return text;
 }
 
-// The scene's core probes (its "core_probe_ns"), each core's least, median
-// and most over the runs.
-void printCoreProbes(const nlohmann::ordered_json& s) {
-  const CoreProbes probes = s["core_probe_ns"].get<CoreProbes>();
-  std::printf("  core probe before the runs, ns a round (least / median / most; higher: the core was shared):");
+// One of the scene's probes (its list under key, a figure per core and
+// run), each core's least, median and most over the runs; nothing where
+// the scene has none.
+void printProbe(const nlohmann::ordered_json& s, const char* key, const char* heading) {
+  if (!s.contains(key)) return;
+  const CoreProbes probes = s[key].get<CoreProbes>();
+  std::printf("  %s:", heading);
   for (std::size_t core = 0; core < probes.front().size(); ++core) {
     std::vector<double> runs;
     for (const std::vector<double>& run : probes) runs.push_back(run[core]);
     std::printf("%s core %zu %.2f / %.2f / %.2f", core == 0 ? "" : ",", core, least(runs), median(runs), most(runs));
   }
   std::printf("\n");
+}
+
+// The scene's probes (core_probe.h).
+void printCoreProbes(const nlohmann::ordered_json& s) {
+  printProbe(s, "core_probe_ns",
+             "core probe before the runs, ns a round (least / median / most; higher: the core was shared)");
+  printProbe(s, "cache_probe_ns",
+             "cache probe before the runs, ns a load (least / median / most; higher: its caches were shared)");
 }
 
 void printScene(const nlohmann::ordered_json& s) {
@@ -452,7 +477,7 @@ void printScene(const nlohmann::ordered_json& s) {
   }
   printCoreProbes(s);
   std::printf("  quietest: the median of the runs' ratios over the %d runs whose busiest core probed within a "
-              "quarter of the quietest run's\n",
+              "quarter of the quietest run's and whose cache probes read at most twice the least of those\n",
               s["quietest_runs"].get<int>());
   std::printf("  speed-up: the median of the runs' one-thread image time over this one's; alike: over the %d runs "
               "whose cores probed within a tenth of each other\n",
@@ -517,7 +542,7 @@ void scalingStudy(const BenchArguments& a) {
     if (soup.size() <= 7000)
       addMeasurement("brute", "single", single, 1, 0.0, camera, lighting, 256,
                      [&] { return SingleRayWorker<BruteQueries>{BruteQueries(brute_force)}; }, brute);
-    const CoreProbes brute_probes = traceInTurns(1, brute);
+    const CoreProbes brute_probes = traceInTurns(1, brute).arithmetic;
     const ScalingStructures built(mesh, soup, a);
     withEngineTest(a.test, [&](auto test) {
       addEngineMeasurements<decltype(test)>(*built.engine.last, built.engine.medianSeconds(), camera, lighting, 256,
@@ -527,10 +552,10 @@ void scalingStudy(const BenchArguments& a) {
     addEmbreeMeasurements(*built.embree.last, built.embree.medianSeconds(), camera, lighting, 256, 1, single,
                           measurements);
 #endif
-    const CoreProbes probes = traceInTurns(a.runs, measurements);
+    const CoreProbes probes = traceInTurns(a.runs, measurements).arithmetic;
     addEngineMeasurements<OptimizedTest>(*built.classic.last, built.classic.medianSeconds(), camera, lighting, 256, 1,
                                          single, classic, "classic");
-    const CoreProbes classic_probes = traceInTurns(a.runs, classic);
+    const CoreProbes classic_probes = traceInTurns(a.runs, classic).arithmetic;
     const auto write_rows = [&](const std::vector<Measurement>& group, const CoreProbes& group_probes) {
       for (const Measurement& m : group)
         csv << m.system << "," << soup.size() << "," << m.build_seconds << ","

@@ -160,7 +160,7 @@ TEST_F(KdtraceCommand, BadInputFailsWithOneLineAndNoImage) {
 
 // The benchmark on the small teapot, two runs: it traces the course's image
 // (Embree beside it when the build found Embree) and writes its figures,
-// run by run beside the core probe timed before each run.
+// run by run beside the core and cache probes timed before each run.
 TEST_F(KdtraceCommand, BenchReportsEverySystemsFigures) {
   CommandResult result = run("bench --scenes teapot --runs 2 --threads 1 2 --json bench.json");
   ASSERT_EQ(result.exit_code, 0) << result.err;
@@ -169,17 +169,25 @@ TEST_F(KdtraceCommand, BenchReportsEverySystemsFigures) {
   const nlohmann::json& scene = bench["scenes"][0];
   EXPECT_EQ(scene["triangles"], 6320);
   ASSERT_EQ(scene["core_probe_ns"].size(), 2u);  // a run's probes, one per core
+  ASSERT_EQ(scene["cache_probe_ns"].size(), 2u);
   EXPECT_GE(scene["quietest_runs"].get<int>(), 1);
   EXPECT_LE(scene["quietest_runs"].get<int>(), 2);
-  for (const auto& run : scene["core_probe_ns"]) {
-    EXPECT_GE(run.size(), 1u);
-    EXPECT_LE(run.size(), std::max(1u, std::thread::hardware_concurrency()));
-    for (const auto& probe : run) {
+  for (int run = 0; run < 2; ++run) {
+    const nlohmann::json& arithmetic = scene["core_probe_ns"][run];
+    EXPECT_GE(arithmetic.size(), 1u);
+    EXPECT_LE(arithmetic.size(), std::max(1u, std::thread::hardware_concurrency()));
+    EXPECT_EQ(scene["cache_probe_ns"][run].size(), arithmetic.size());  // the same cores
+    for (const auto& probe : arithmetic) {
       EXPECT_GT(probe.get<double>(), 0.01);  // half a million rounds of four chains take some time
       EXPECT_LT(probe.get<double>(), 1000);
     }
+    for (const auto& probe : scene["cache_probe_ns"][run]) {
+      EXPECT_GT(probe.get<double>(), 0.1);  // a load that waits for the one before, at least a cycle
+      EXPECT_LT(probe.get<double>(), 10000);
+    }
   }
   EXPECT_NE(result.out.find("core probe before the runs, ns a round"), std::string::npos) << result.out;
+  EXPECT_NE(result.out.find("cache probe before the runs, ns a load"), std::string::npos) << result.out;
   EXPECT_GE(scene["alike_core_runs"].get<int>(), 0);
   EXPECT_LE(scene["alike_core_runs"].get<int>(), 2);
   EXPECT_NE(result.out.find("speed-up: the median of the runs' one-thread image time"), std::string::npos)
