@@ -213,6 +213,12 @@ struct MachineProbes {
   CoreProbes arithmetic, cache;
 };
 
+// Both probes on every core, appended to probes as a run's.
+void probeMachine(MachineProbes& probes) {
+  probes.arithmetic.push_back(coreProbesNanoseconds());
+  probes.cache.push_back(cacheProbesNanoseconds());
+}
+
 // Traces every measurement's image runs times, the measurements taking
 // turns, and returns the probes timed on every core before each run
 // (core_probe.h). Under callgrind with --instr-atstart=no only these traces
@@ -221,8 +227,7 @@ struct MachineProbes {
 MachineProbes traceInTurns(int runs, std::vector<Measurement>& measurements) {
   MachineProbes probes;
   for (int run = 0; run < runs; ++run) {
-    probes.arithmetic.push_back(coreProbesNanoseconds());  // neither counted under callgrind
-    probes.cache.push_back(cacheProbesNanoseconds());
+    probeMachine(probes);  // not counted under callgrind
 #ifdef KDTRACE_HAVE_CALLGRIND
     CALLGRIND_START_INSTRUMENTATION;
 #endif
@@ -488,7 +493,7 @@ void printScene(const nlohmann::ordered_json& s) {
 // busiest's, as "least,most": a one-thread image may run on any of the
 // cores, so a row shows both (1.0,1.0 a quiet machine here, 1.0,1.7 one
 // core shared).
-std::string coreProbeRange(const CoreProbes& probes) {
+std::string probeRange(const CoreProbes& probes) {
   return std::to_string(median(eachRuns(probes, least))) + "," + std::to_string(median(eachRuns(probes, most)));
 }
 
@@ -523,11 +528,13 @@ struct ScalingStructures {
 // after which the next system's image would start with caches full of the
 // classic tree); brute force, which builds nothing, traces one image
 // before the builds, and only while that takes seconds, not hours. Each row
-// gives the core probes (coreProbeRange) of the runs its images were traced
-// in, so that a row measured on a shared core can be told apart.
+// gives the arithmetic and cache probes (probeRange) of the runs its images
+// were traced in, so that a row measured on a shared core, or with its
+// caches thrashed, can be told apart.
 void scalingStudy(const BenchArguments& a) {
   std::ofstream csv(a.scaling + ".part");
-  csv << "system,triangles,build_seconds,trace_seconds_per_ray,core_probe_least_ns,core_probe_most_ns\n";
+  csv << "system,triangles,build_seconds,trace_seconds_per_ray,core_probe_least_ns,core_probe_most_ns,"
+         "cache_probe_least_ns,cache_probe_most_ns\n";
   const Camera camera = Camera::course(256, 256);
   const CourseLighting lighting;
   const std::vector<std::string> single = {"single"};
@@ -542,7 +549,7 @@ void scalingStudy(const BenchArguments& a) {
     if (soup.size() <= 7000)
       addMeasurement("brute", "single", single, 1, 0.0, camera, lighting, 256,
                      [&] { return SingleRayWorker<BruteQueries>{BruteQueries(brute_force)}; }, brute);
-    const CoreProbes brute_probes = traceInTurns(1, brute).arithmetic;
+    const MachineProbes brute_probes = traceInTurns(1, brute);
     const ScalingStructures built(mesh, soup, a);
     withEngineTest(a.test, [&](auto test) {
       addEngineMeasurements<decltype(test)>(*built.engine.last, built.engine.medianSeconds(), camera, lighting, 256,
@@ -552,15 +559,15 @@ void scalingStudy(const BenchArguments& a) {
     addEmbreeMeasurements(*built.embree.last, built.embree.medianSeconds(), camera, lighting, 256, 1, single,
                           measurements);
 #endif
-    const CoreProbes probes = traceInTurns(a.runs, measurements).arithmetic;
+    const MachineProbes probes = traceInTurns(a.runs, measurements);
     addEngineMeasurements<OptimizedTest>(*built.classic.last, built.classic.medianSeconds(), camera, lighting, 256, 1,
                                          single, classic, "classic");
-    const CoreProbes classic_probes = traceInTurns(a.runs, classic).arithmetic;
-    const auto write_rows = [&](const std::vector<Measurement>& group, const CoreProbes& group_probes) {
+    const MachineProbes classic_probes = traceInTurns(a.runs, classic);
+    const auto write_rows = [&](const std::vector<Measurement>& group, const MachineProbes& group_probes) {
       for (const Measurement& m : group)
         csv << m.system << "," << soup.size() << "," << m.build_seconds << ","
-            << median(m.times) / (256.0 * 256 + double(m.counts.hits)) << "," << coreProbeRange(group_probes)
-            << "\n";
+            << median(m.times) / (256.0 * 256 + double(m.counts.hits)) << "," << probeRange(group_probes.arithmetic)
+            << "," << probeRange(group_probes.cache) << "\n";
     };
     write_rows(brute, brute_probes);
     write_rows(classic, classic_probes);
@@ -670,13 +677,13 @@ struct SetFigures {
 // The median seconds of each of `sets` sets of rays, traced runs times, set
 // after set, kdtrace's and Embree's (where compared) in turns: kdtrace(k)
 // and embree(k) trace set k and return the seconds they took. Each run's
-// core probes are appended to probes.
+// probes are appended to probes.
 template <typename TraceKdtrace, typename TraceEmbree>
 std::vector<SetFigures> timeInTurns(std::size_t sets, int runs, bool compared, TraceKdtrace kdtrace,
-                                    TraceEmbree embree, CoreProbes& probes) {
+                                    TraceEmbree embree, MachineProbes& probes) {
   std::vector<std::vector<double>> kdtrace_times(sets), embree_times(sets);
   for (int run = 0; run < runs; ++run) {
-    probes.push_back(coreProbesNanoseconds());
+    probeMachine(probes);
     for (std::size_t k = 0; k < sets; ++k) {
       kdtrace_times[k].push_back(kdtrace(k));
       if (compared) embree_times[k].push_back(embree(k));
@@ -695,7 +702,7 @@ std::vector<SetFigures> timeInTurns(std::size_t sets, int runs, bool compared, T
 template <typename Queries, typename CountingQueries, typename Comparator>
 std::vector<SetFigures> measureSets(const std::vector<RaySet>& sets, const CourseLighting& lighting, int runs,
                                     Queries& kdtrace, CountingQueries& counting, Comparator* embree,
-                                    CoreProbes& probes) {
+                                    MachineProbes& probes) {
   std::vector<SetFigures> figures = timeInTurns(
       sets.size(), runs, embree != nullptr,
       [&](std::size_t k) { return traceKind(kdtrace, *sets[k].rays, lighting, sets[k].shadows); },
@@ -735,7 +742,7 @@ nlohmann::ordered_json kindRow(const std::string& kind, const char* unit, std::s
 // taking turns; figures per ray.
 template <typename Test, typename Comparator>
 void addSingleRayKinds(const KdAccelerator& engine, const Camera& camera, const CourseLighting& lighting, int size,
-                       int runs, Comparator* embree, nlohmann::ordered_json& kinds, CoreProbes& probes) {
+                       int runs, Comparator* embree, nlohmann::ordered_json& kinds, MachineProbes& probes) {
   EngineQueries<KdAccelerator, Test> queries(engine);
   EngineQueries<KdAccelerator, Test, true> counting(engine);
   const RayKinds rays = classifyRays(camera, lighting, size, engine.tree().boxes[0], queries);
@@ -763,7 +770,7 @@ void addSingleRayKinds(const KdAccelerator& engine, const Camera& camera, const 
 // per packet.
 template <int Width, typename EngineWorker, typename EmbreeWorker>
 void addPacketKinds(const Camera& camera, const CourseLighting& lighting, int size, int runs, EngineWorker& kdtrace,
-                    EmbreeWorker* embree, nlohmann::ordered_json& kinds, CoreProbes& probes) {
+                    EmbreeWorker* embree, nlohmann::ordered_json& kinds, MachineProbes& probes) {
   const std::vector<PixelPacket<Width>> packets = imagePackets<Width>(camera, size);
   std::size_t with_hits = 0;
   for (const PixelPacket<Width>& packet : packets) {
@@ -801,7 +808,7 @@ nlohmann::ordered_json kindsOfScene(const BenchScene& scene, const BenchArgument
   result["scene"] = scene.name;
   result["triangles"] = scene.mesh.triangles.size();
   nlohmann::ordered_json& kinds = result["kinds"];
-  CoreProbes probes;
+  MachineProbes probes;
   withEngineTest(a.test, [&](auto test) {
     if (contains(a.modes, "single"))
       addSingleRayKinds<decltype(test)>(engine, camera, lighting, scene.size, a.runs, embree, kinds, probes);
@@ -819,7 +826,8 @@ nlohmann::ordered_json kindsOfScene(const BenchScene& scene, const BenchArgument
     if (contains(a.modes, "packet4")) packet_kinds(Lanes4());
     if (contains(a.modes, "packet8")) packet_kinds(Lanes8());
   });
-  result["core_probe_ns"] = probes;
+  result["core_probe_ns"] = probes.arithmetic;
+  result["cache_probe_ns"] = probes.cache;
   return result;
 }
 

@@ -459,20 +459,27 @@ TEST_F(KdtraceCommand, ScalingStudyWritesARowPerSystemAndTeapot) {
   std::istringstream csv(readFile(directory + "/s.csv"));
   std::string line;
   std::getline(csv, line);
-  EXPECT_EQ(line, "system,triangles,build_seconds,trace_seconds_per_ray,core_probe_least_ns,core_probe_most_ns");
+  EXPECT_EQ(line,
+            "system,triangles,build_seconds,trace_seconds_per_ray,core_probe_least_ns,core_probe_most_ns,"
+            "cache_probe_least_ns,cache_probe_most_ns");
   std::map<std::string, std::vector<std::string>> teapots;  // by system
   while (std::getline(csv, line)) {
     std::istringstream row(line);
-    std::string system, triangles, build, per_ray, least, most;
+    std::string system, triangles, build, per_ray, least, most, cache_least, cache_most;
     std::getline(row, system, ',');
     std::getline(row, triangles, ',');
     std::getline(row, build, ',');
     std::getline(row, per_ray, ',');
     std::getline(row, least, ',');
-    std::getline(row, most);
+    std::getline(row, most, ',');
+    std::getline(row, cache_least, ',');
+    std::getline(row, cache_most);
     teapots[system].push_back(triangles);
     EXPECT_TRUE(std::stod(per_ray) > 0 && std::isfinite(std::stod(per_ray))) << line;
     EXPECT_TRUE(std::stod(least) > 0.01 && std::stod(least) <= std::stod(most) && std::stod(most) < 1000) << line;
+    EXPECT_TRUE(std::stod(cache_least) > 0.1 && std::stod(cache_least) <= std::stod(cache_most) &&
+                std::stod(cache_most) < 10000)
+        << line;
     if (system == "brute") EXPECT_EQ(std::stod(build), 0) << line;
     else EXPECT_TRUE(std::stod(build) > 0 && std::isfinite(std::stod(build))) << line;
   }
@@ -508,9 +515,10 @@ TEST_F(KdtraceCommand, BenchByKindSplitsTheImagesRays) {
     EXPECT_EQ(kinds[k].contains("embree_ns"), !bench["embree"].is_null()) << names[k];
     EXPECT_EQ(kinds[k].contains("steps"), k < 5) << names[k];  // counted for single rays
   }
-  // The core probes of each run of each group of kinds: the single rays'
-  // and the two packet widths', one run each.
+  // The core and cache probes of each run of each group of kinds: the
+  // single rays' and the two packet widths', one run each.
   EXPECT_EQ(bench["scenes"][0]["core_probe_ns"].size(), 3u);
+  EXPECT_EQ(bench["scenes"][0]["cache_probe_ns"].size(), 3u);
   EXPECT_NE(result.out.find("core probe before the runs, ns a round"), std::string::npos) << result.out;
   // A kind the image has no rays of has no figures: a flat scene of one
   // triangle is hit by no ray.
