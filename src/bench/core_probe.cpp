@@ -58,8 +58,9 @@ double cacheProbeNanoseconds(const std::vector<CycleLine>& cycle) {
   const auto start = std::chrono::steady_clock::now();
   for (std::size_t step = 0; step < steps; ++step) line = cycle[line].next;
   const std::chrono::duration<double, std::nano> elapsed = std::chrono::steady_clock::now() - start;
-  // The walk ends where it began, at line 0; the test keeps its loads.
-  return line == 0 ? elapsed.count() / double(steps) : 0;
+  // Keeps the walk, whose end nothing else reads.
+  asm volatile("" : : "r"(line));
+  return elapsed.count() / double(steps);
 }
 
 // probe() on each core the process may run on (on the calling thread's

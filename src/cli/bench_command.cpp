@@ -269,8 +269,8 @@ std::vector<double> eachRuns(const CoreProbes& probes, double (*pick)(const std:
 // probed within a quarter of the quietest run's busiest (on the AMD EPYC
 // guests about 0.9 to 1.0 ns a core of its own, up to 2.2 a shared one),
 // and of them those whose slowest cache probe read at most twice the least
-// of theirs (on the Zen 5 guest about 15 to 50 ns with the caches to
-// itself, 120 to 170 with them thrashed). One run at least.
+// of theirs (on the Zen 5 guest about 5 to 40 ns with the caches to
+// itself, 120 to 160 with them thrashed). One run at least.
 std::vector<bool> quietestRuns(const MachineProbes& probes) {
   const std::vector<double> busiest = eachRuns(probes.arithmetic, most);
   const std::vector<double> slowest_cache = eachRuns(probes.cache, most);
@@ -491,8 +491,8 @@ void printScene(const nlohmann::ordered_json& s) {
 
 // The medians over the runs of the quietest core's probe and of the
 // busiest's, as "least,most": a one-thread image may run on any of the
-// cores, so a row shows both (1.0,1.0 a quiet machine here, 1.0,1.7 one
-// core shared).
+// cores, so a row shows both (of the arithmetic probe, 1.0,1.0 a quiet
+// machine here, 1.0,1.7 one core shared).
 std::string probeRange(const CoreProbes& probes) {
   return std::to_string(median(eachRuns(probes, least))) + "," + std::to_string(median(eachRuns(probes, most)));
 }
