@@ -138,9 +138,10 @@ def main():
     rows = [(name, stats[name]) for name, _ in steps]
     # The least of the rounds, not their median: on this kind of shared
     # machine a process's trace times fall into a quick mode and a slow one
-    # (the same tree, one process after another, about 6.5 ms or about 9.5
-    # ms on the course's teapot), and the median of a few rounds lands in
-    # either, from step to step.
+    # (the same tree about a third slower while a neighbour thrashes the
+    # core's caches, which the bench's cache probe shows: the performance
+    # log, stop 36), and the median of a few rounds lands in either, from
+    # step to step.
     for name, s in rows:
         s["trace_seconds"] = min(times[name])
     text = ("Measured on %s, one thread; trace times are the least over %d rounds of the steps, each round in "

@@ -57,10 +57,10 @@ public:
   // packet_cluster_width: a packet's rays each search the clusters it
   // reaches), given the ray's inverse direction (1 / direction, as the
   // packet's lanes hold it: its three divisions had cost the packets of
-  // the 1.6 M teapot and the dragon about 1 %). True when an any-hit query is answered. The mailbox
-  // starts afresh: the ray's marks from clusters before are gone (the
-  // packet's other rays had it), so that a triangle met in an earlier
-  // cluster is tested again, to the same t.
+  // the 1.6 M teapot and the dragon about 1 %). True when an any-hit query
+  // is answered. The mailbox starts afresh: the ray's marks from clusters
+  // before are gone (the packet's other rays had it), so that a triangle
+  // met in an earlier cluster is tested again, to the same t.
   template <typename Test, bool AnyHit, bool Counting>
   bool searchClusters(const KdNode& leaf, const Ray& ray, const std::array<float, 3>& inverse_direction,
                       float& t_max, bool& found, Hit& nearest, QueryContext<Counting>& context) const {
